@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Create or refresh .venv and build src/ with colcon: the one set-up step of `make demo` and `make test`.
+#
+# Idempotent and quick on a second run: pip runs only when requirements.txt or pyproject.toml changed,
+# colcon only when a package's build inputs (package.xml, CMakeLists, setup.py/cfg, msg, config, launch)
+# changed. Python sources need no rebuild: the venv imports them from src/ (editable install), so the
+# copies colcon installs are only for `ros2 run` on a native install.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+ROOT=$PWD
+PYTHON=${PYTHON:-python3.11}
+VENV=$ROOT/.venv
+say() { printf '[setup] %s\n' "$*" >&2; }
+
+if [ ! -x "$VENV/bin/python" ]; then
+  say "creating .venv with $PYTHON"
+  "$PYTHON" -m venv "$VENV"
+fi
+PY=$VENV/bin/python
+
+pip_stamp=$VENV/.usv-cas-pip
+pip_hash=$(cat requirements.txt pyproject.toml | sha256sum | cut -d' ' -f1)
+if [ "$(cat "$pip_stamp" 2>/dev/null || true)" != "$pip_hash" ]; then
+  say "installing pinned dependencies (ROS 2 Jazzy wheels, numpy, ...)"
+  "$PY" -m pip install -q --upgrade pip 'setuptools<80' wheel
+  "$PY" -m pip install -q -r requirements.txt
+  "$PY" -m pip install -q --no-deps -e .
+  "$PY" scripts/fix_wheel_cmake_paths.py "$VENV"
+  echo "$pip_hash" > "$pip_stamp"
+fi
+
+# The venv's python sees the colcon-built messages and libraries: a .pth that runs before the wheels'
+# own bootstrapper (ros_wheels_bootstrapper.pth re-execs python with LD_LIBRARY_PATH; files are read in
+# name order) adds install/lib to LD_LIBRARY_PATH and the usv_msgs module to sys.path.
+"$PY" scripts/write_venv_pth.py "$VENV" "$ROOT/install"
+
+build_inputs_hash() {
+  { find src -path '*/__pycache__' -prune -o -type f \( -name package.xml -o -name CMakeLists.txt \
+      -o -name setup.py -o -name setup.cfg -o -name '*.msg' -o -path '*/config/*' -o -path '*/launch/*' \
+      -o -path '*/resource/*' \) -print | sort | xargs sha256sum; ls install/share 2>/dev/null || true; } \
+    | sha256sum | cut -d' ' -f1
+}
+
+build_stamp=$VENV/.usv-cas-colcon
+build_hash=$(build_inputs_hash)
+if [ "$(cat "$build_stamp" 2>/dev/null || true)" != "$build_hash" ] || [ ! -d install/share/usv_msgs ]; then
+  mkdir -p log
+  say "colcon build --merge-install (src/)"
+  (
+    export AMENT_PREFIX_PATH=$VENV CMAKE_PREFIX_PATH=$VENV PATH=$VENV/bin:$PATH
+    "$VENV/bin/colcon" --log-base log build --merge-install --base-paths src \
+      --event-handlers console_cohesion- summary- status- console_stderr- \
+      --cmake-args -DBUILD_TESTING=OFF -DPython3_EXECUTABLE="$PY" -DPYTHON_EXECUTABLE="$PY" \
+      > log/colcon-build.log 2>&1 || { tail -n 60 log/colcon-build.log >&2; say "colcon build failed (log/colcon-build.log)"; exit 1; }
+  )
+  build_hash=$(build_inputs_hash)
+  echo "$build_hash" > "$build_stamp"
+fi
+say "ready: $VENV ($("$VENV/bin/usv-cas" --version 2>/dev/null || echo '?'))"

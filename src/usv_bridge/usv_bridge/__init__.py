@@ -1,0 +1,3 @@
+"""
+Execution layer for a real boat: MAVLink bridge node (pymavlink).
+"""

@@ -1,0 +1,28 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>usv_bringup</name>
+  <version>0.1.0</version>
+  <description>Graph files, launch files, the usv-cas CLI, the task node, bag record and replay.</description>
+  <maintainer email="maintainers@usv-cas.org">usv-cas maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>usv_msgs</exec_depend>
+  <exec_depend>usv_sim</exec_depend>
+  <exec_depend>usv_model</exec_depend>
+  <exec_depend>usv_colregs</exec_depend>
+  <exec_depend>usv_fcsmpc</exec_depend>
+  <exec_depend>usv_perception</exec_depend>
+  <exec_depend>usv_bridge</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

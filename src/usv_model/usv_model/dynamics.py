@@ -1,0 +1,358 @@
+"""
+The podded-propulsion USV's 3-DOF maneuvering model (Sun et al. 2018, Sect. III): the one copy of the
+equations that the simulator, the FCS-MPC predictor and identification all run.
+
+Frame and state (Fossen / the paper): earth frame NED (x north, y east), heading psi clockwise from
+north, body velocities u (forward), v (starboard), r (clockwise). The full state is a float64 vector of
+``STATE_SIZE`` = 10 entries::
+
+    [x, y, psi, u, v, r, delta, delta_dot, delta_r, n]
+     m  m  rad  m/s m/s rad/s rad  rad/s    rad      r/s
+
+``delta`` and ``delta_dot`` are the steering gear's output and rate; ``delta_r`` is the commanded
+propulsion angle after the hardware slew limit and ``n`` the thruster speed after its slew limit.
+A command (delta_cmd, n_cmd) is held over a step; within the step ``delta_r`` and ``n`` move towards it
+at their rate limits, which is integrated exactly (piecewise-linear ramps evaluated at every RK4 stage).
+
+Equations
+---------
+Kinematics, eq. (1)-(3)::
+
+    x' = u cos psi - v sin psi,   y' = u sin psi + v cos psi,   psi' = r
+
+Kinetics, eq. (6), with the pod's vector thrust, eq. (7), T = k_T n^2::
+
+    u' = (m22/m11) v r - (d11/m11) u + (T cos delta + b_u)/m11
+    v' = -(m11/m22) u r - (d22/m22) v + (T sin delta + b_v)/m22
+    r' = ((m11 - m22)/m33) u v - (d33/m33) r + (T sin delta L/2 + b_r)/m33
+
+Steering gear, eq. (8), with |delta| <= delta_max (the output saturates, its rate is then zero)::
+
+    delta'' + 2 zeta omega_n delta' + omega_n^2 delta = K omega_n^2 delta_r
+
+Disturbance ``PAPER`` (eq. 27): the forces b_u, b_v, b_r of the paper (800 N [1 + ...], time in s) and a
+model uncertainty Delta = 0.2 f on the unforced dynamics f_u, f_v, f_r. The paper writes Delta_u = 0.2 f_u
+inside ``(tau_u + b_u - Delta_u)/m11``; read literally (an acceleration divided by a mass again) that is a
+1e-4 effect, so we take the stated intent, a 20 % uncertainty of f: ``u' = f_u - 0.2 f_u + (tau_u+b_u)/m11``.
+The fraction is ``UNCERTAINTY_FRACTION``.
+
+Integration: fixed-step classic RK4; the step is the caller's (0.01 s to 0.1 s is typical).
+"""
+from __future__ import annotations
+
+import enum
+import math
+
+import numpy as np
+
+from ._jit import njit
+from .params import ModelParams
+
+# Indices of the state vector.
+X, Y, PSI, U, V, R, DELTA, DELTA_DOT, DELTA_R, N = range(10)
+STATE_SIZE = 10
+#: Entries integrated by RK4 (the last two, delta_r and n, are exact ramps).
+ODE_SIZE = 8
+
+# Indices of the packed parameter vector (ModelParams.to_array, PARAM_ORDER).
+(P_M11, P_D11, P_M22, P_D22, P_M33, P_D33, P_L, P_KT, P_WN, P_ZETA, P_K, P_DMAX, P_DRATE, P_NMAX,
+ P_NRATE) = range(15)
+
+#: Share of the unforced dynamics taken as model uncertainty by the paper's disturbance, eq. (27).
+UNCERTAINTY_FRACTION = 0.2
+
+
+class Disturbance(enum.IntEnum):
+    """Environmental disturbance models; the integer is what the compiled kernels take."""
+
+    NONE = 0
+    PAPER = 1  # eq. (27): time-varying forces and 20 % model uncertainty
+
+    @classmethod
+    def parse(cls, name: str | Disturbance) -> Disturbance:
+        """Return the member named ``name`` (``"none"`` or ``"paper"``); ValueError otherwise."""
+        if isinstance(name, Disturbance):
+            return name
+        try:
+            return cls[str(name).upper()]
+        except KeyError:
+            raise ValueError(
+                f"unknown disturbance model {name!r}; expected one of {[m.name.lower() for m in cls]}"
+            ) from None
+
+
+@njit
+def paper_disturbance_forces(t: float) -> tuple[float, float, float]:
+    """
+    External disturbance forces of eq. (27) at time ``t`` [s].
+
+    Returns
+    -------
+    (b_u, b_v, b_r) : tuple of float
+        Surge and sway forces [N] and yaw moment [N m].
+    """
+    b_u = 800.0 * (1.0 + 0.5 * math.sin(0.2 * t) + 0.3 * math.cos(0.5 * t))
+    b_v = 800.0 * (1.0 + 0.5 * math.sin(0.2 * t) + 0.3 * math.cos(0.4 * t))
+    b_r = 800.0 * (1.0 + 0.2 * math.sin(0.1 * t) + 0.2 * math.cos(0.2 * t))
+    return b_u, b_v, b_r
+
+
+@njit
+def ramp(start: float, target: float, rate: float, tau: float) -> float:
+    """Value at time ``tau`` of a slew-rate-limited move from ``start`` towards ``target``."""
+    step = rate * tau
+    diff = target - start
+    if diff > step:
+        return start + step
+    if diff < -step:
+        return start - step
+    return target
+
+
+@njit
+def derivatives(s: np.ndarray, delta_r: float, n: float, t: float, p: np.ndarray, disturbance: int,
+                out: np.ndarray) -> None:
+    """
+    Write ds/dt of the first ``ODE_SIZE`` state entries into ``out`` (eq. 3, 6, 7, 8, 27).
+
+    Parameters
+    ----------
+    s : ndarray, shape (>= 8,)
+        State ``[x, y, psi, u, v, r, delta, delta_dot, ...]`` (NED, SI).
+    delta_r : float
+        Commanded propulsion angle seen by the gear at this instant [rad].
+    n : float
+        Thruster speed at this instant [r/s].
+    t : float
+        Time [s] (used by the disturbance only).
+    p : ndarray, shape (15,)
+        Packed :class:`ModelParams`.
+    disturbance : int
+        A :class:`Disturbance` value.
+    out : ndarray, shape (>= 8,)
+        Receives the derivatives.
+    """
+    m11 = p[P_M11]
+    m22 = p[P_M22]
+    m33 = p[P_M33]
+    psi = s[PSI]
+    u = s[U]
+    v = s[V]
+    r = s[R]
+    delta = s[DELTA]
+    dmax = p[P_DMAX]
+    if delta > dmax:
+        delta = dmax
+    elif delta < -dmax:
+        delta = -dmax
+    thrust = p[P_KT] * n * n
+    tau_u = thrust * math.cos(delta)
+    tau_v = thrust * math.sin(delta)
+    tau_r = tau_v * 0.5 * p[P_L]
+    f_u = (m22 / m11) * v * r - (p[P_D11] / m11) * u
+    f_v = -(m11 / m22) * u * r - (p[P_D22] / m22) * v
+    f_r = ((m11 - m22) / m33) * u * v - (p[P_D33] / m33) * r
+    if disturbance == 1:
+        b_u, b_v, b_r = paper_disturbance_forces(t)
+        keep = 1.0 - UNCERTAINTY_FRACTION
+        f_u *= keep
+        f_v *= keep
+        f_r *= keep
+        tau_u += b_u
+        tau_v += b_v
+        tau_r += b_r
+    cpsi = math.cos(psi)
+    spsi = math.sin(psi)
+    out[X] = u * cpsi - v * spsi
+    out[Y] = u * spsi + v * cpsi
+    out[PSI] = r
+    out[U] = f_u + tau_u / m11
+    out[V] = f_v + tau_v / m22
+    out[R] = f_r + tau_r / m33
+    wn = p[P_WN]
+    out[DELTA] = s[DELTA_DOT]
+    out[DELTA_DOT] = p[P_K] * wn * wn * delta_r - 2.0 * p[P_ZETA] * wn * s[DELTA_DOT] - wn * wn * s[DELTA]
+
+
+@njit
+def rk4_step(s: np.ndarray, delta_cmd: float, n_cmd: float, t: float, h: float, p: np.ndarray,
+             disturbance: int, work: np.ndarray) -> None:
+    """
+    Advance the full state ``s`` (shape (10,)) in place by one RK4 step ``h`` [s] under a held command.
+
+    ``delta_cmd`` [rad] is clipped to +-delta_max and ``n_cmd`` [r/s] to [0, n_max] (eq. 15) before the
+    slew limits act. ``work`` is scratch space of shape (5, 8).
+    """
+    dmax = p[P_DMAX]
+    if delta_cmd > dmax:
+        delta_cmd = dmax
+    elif delta_cmd < -dmax:
+        delta_cmd = -dmax
+    if n_cmd < 0.0:
+        n_cmd = 0.0
+    elif n_cmd > p[P_NMAX]:
+        n_cmd = p[P_NMAX]
+    dr0 = s[DELTA_R]
+    n0 = s[N]
+    drate = p[P_DRATE]
+    nrate = p[P_NRATE]
+    half = 0.5 * h
+    dr_mid = ramp(dr0, delta_cmd, drate, half)
+    dr_end = ramp(dr0, delta_cmd, drate, h)
+    n_mid = ramp(n0, n_cmd, nrate, half)
+    n_end = ramp(n0, n_cmd, nrate, h)
+    k1 = work[0]
+    k2 = work[1]
+    k3 = work[2]
+    k4 = work[3]
+    tmp = work[4]
+    derivatives(s, dr0, n0, t, p, disturbance, k1)
+    for i in range(ODE_SIZE):
+        tmp[i] = s[i] + half * k1[i]
+    derivatives(tmp, dr_mid, n_mid, t + half, p, disturbance, k2)
+    for i in range(ODE_SIZE):
+        tmp[i] = s[i] + half * k2[i]
+    derivatives(tmp, dr_mid, n_mid, t + half, p, disturbance, k3)
+    for i in range(ODE_SIZE):
+        tmp[i] = s[i] + h * k3[i]
+    derivatives(tmp, dr_end, n_end, t + h, p, disturbance, k4)
+    sixth = h / 6.0
+    for i in range(ODE_SIZE):
+        s[i] += sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    if s[DELTA] > dmax:
+        s[DELTA] = dmax
+        if s[DELTA_DOT] > 0.0:
+            s[DELTA_DOT] = 0.0
+    elif s[DELTA] < -dmax:
+        s[DELTA] = -dmax
+        if s[DELTA_DOT] < 0.0:
+            s[DELTA_DOT] = 0.0
+    s[DELTA_R] = dr_end
+    s[N] = n_end
+
+
+@njit
+def simulate_series(s0: np.ndarray, delta_cmd: np.ndarray, n_cmd: np.ndarray, t0: float, h: float,
+                    p: np.ndarray, disturbance: int, out: np.ndarray) -> None:
+    """
+    Integrate ``len(delta_cmd)`` steps of ``h`` from ``s0``, command k held over step k.
+
+    ``out`` has shape (steps + 1, 10): ``out[0] = s0``, ``out[k]`` the state at ``t0 + k h``.
+    """
+    work = np.empty((5, ODE_SIZE))
+    s = s0.copy()
+    out[0, :] = s
+    for k in range(delta_cmd.shape[0]):
+        rk4_step(s, delta_cmd[k], n_cmd[k], t0 + k * h, h, p, disturbance, work)
+        out[k + 1, :] = s
+
+
+@njit
+def simulate_held_batch(s0: np.ndarray, delta_cmd: np.ndarray, n_cmd: np.ndarray, t0: float, h: float,
+                        steps: int, p: np.ndarray, disturbance: int, out: np.ndarray) -> None:
+    """
+    Predict ``c`` candidates from one state, candidate i holding (delta_cmd[i], n_cmd[i]) throughout.
+
+    ``out`` has shape (c, steps + 1, 10); this is the FCS-MPC prediction (Sect. V-A, step 2).
+    """
+    work = np.empty((5, ODE_SIZE))
+    s = np.empty(STATE_SIZE)
+    for i in range(delta_cmd.shape[0]):
+        s[:] = s0
+        out[i, 0, :] = s
+        for k in range(steps):
+            rk4_step(s, delta_cmd[i], n_cmd[i], t0 + k * h, h, p, disturbance, work)
+            out[i, k + 1, :] = s
+
+
+def initial_state(x: float = 0.0, y: float = 0.0, psi: float = 0.0, u: float = 0.0, v: float = 0.0,
+                  r: float = 0.0, delta: float = 0.0, n: float = 0.0, params: ModelParams | None = None
+                  ) -> np.ndarray:
+    """
+    Return a full state vector (NED, SI) with the gear at rest at ``delta``.
+
+    ``delta_r`` is set so that the gear is in equilibrium (delta = K delta_r).
+    """
+    params = params or ModelParams()
+    s = np.zeros(STATE_SIZE)
+    s[X], s[Y], s[PSI], s[U], s[V], s[R] = x, y, psi, u, v, r
+    s[DELTA] = delta
+    s[DELTA_R] = delta / params.gain_k
+    s[N] = n
+    return s
+
+
+class PoddedUsvModel:
+    """
+    The model bound to its parameters and a disturbance: ``step`` and ``simulate`` on full states.
+
+    Parameters
+    ----------
+    params : ModelParams, optional
+        Defaults to the paper's Lanxin USV.
+    disturbance : Disturbance or str
+        ``"none"`` (default) or ``"paper"`` (eq. 27).
+    """
+
+    def __init__(self, params: ModelParams | None = None, disturbance: Disturbance | str = Disturbance.NONE):
+        self.params = params or ModelParams()
+        self.disturbance = Disturbance.parse(disturbance)
+        self._p = self.params.to_array()
+        self._work = np.empty((5, ODE_SIZE))
+
+    @property
+    def packed_params(self) -> np.ndarray:
+        """The packed parameter vector the kernels take (read-only copy)."""
+        return self._p.copy()
+
+    def step(self, state: np.ndarray, delta_cmd: float, n_cmd: float, t: float, h: float) -> np.ndarray:
+        """Return the state after one RK4 step ``h`` [s] from ``state`` at time ``t`` [s]."""
+        s = np.array(state, dtype=np.float64, copy=True)
+        if s.shape != (STATE_SIZE,):
+            raise ValueError(f"state must have shape ({STATE_SIZE},), got {s.shape}")
+        rk4_step(s, float(delta_cmd), float(n_cmd), float(t), float(h), self._p, int(self.disturbance),
+                 self._work)
+        return s
+
+    def simulate(self, state: np.ndarray, delta_cmd: np.ndarray, n_cmd: np.ndarray, h: float,
+                 t0: float = 0.0) -> np.ndarray:
+        """
+        Integrate a command series (one command per step of ``h`` [s]).
+
+        Returns
+        -------
+        ndarray, shape (steps + 1, 10)
+            States at ``t0 + k h``.
+        """
+        dc = np.ascontiguousarray(delta_cmd, dtype=np.float64)
+        nc = np.ascontiguousarray(n_cmd, dtype=np.float64)
+        if dc.ndim != 1 or dc.shape != nc.shape:
+            raise ValueError(f"delta_cmd and n_cmd must be 1-D of equal length, got {dc.shape}, {nc.shape}")
+        out = np.empty((dc.shape[0] + 1, STATE_SIZE))
+        simulate_series(np.asarray(state, dtype=np.float64), dc, nc, float(t0), float(h), self._p,
+                        int(self.disturbance), out)
+        return out
+
+    def predict_held(self, state: np.ndarray, delta_cmd: np.ndarray, n_cmd: np.ndarray, h: float,
+                     steps: int, t0: float = 0.0) -> np.ndarray:
+        """Predict candidates each holding one command; returns shape (c, steps + 1, 10)."""
+        dc = np.ascontiguousarray(delta_cmd, dtype=np.float64)
+        nc = np.ascontiguousarray(n_cmd, dtype=np.float64)
+        out = np.empty((dc.shape[0], steps + 1, STATE_SIZE))
+        simulate_held_batch(np.asarray(state, dtype=np.float64), dc, nc, float(t0), float(h), int(steps),
+                            self._p, int(self.disturbance), out)
+        return out
+
+
+def steady_surge_speed(n_rps: float, params: ModelParams | None = None) -> float:
+    """Straight-ahead steady surge speed at thruster speed ``n_rps``: u = k_T n^2 / d11 (eq. 6) [m/s]."""
+    params = params or ModelParams()
+    return params.k_thrust * n_rps * n_rps / params.d11
+
+
+def thruster_speed_for_surge(u_mps: float, params: ModelParams | None = None) -> float:
+    """Thruster speed [r/s] whose straight-ahead steady surge is ``u_mps`` (inverse of eq. 6)."""
+    params = params or ModelParams()
+    if u_mps < 0.0:
+        raise ValueError(f"surge speed must be >= 0, got {u_mps}")
+    return math.sqrt(params.d11 * u_mps / params.k_thrust)

@@ -1,0 +1,22 @@
+# One FCS-MPC decision (Sun et al. 2018, Sect. V): every candidate and its five sub-scores.
+
+uint8 MODE_NORMAL=0         # the best surviving candidate by the quality function, eq. (24)
+uint8 MODE_EMERGENCY=1      # no candidate survived eq. (19) or all collide: emergency manoeuvre
+uint8 MODE_STALE_INPUT=2    # state too old or missing: safe command (n -> 0, delta -> 0)
+
+std_msgs/Header header
+builtin_interfaces/Time state_stamp     # stamp of the state the decision answers
+uint8 mode                              # one of MODE_*
+string reason                           # why, when mode is not MODE_NORMAL
+uint32 candidates                       # number c of candidates, eq. (16)
+int32 chosen                            # index of the chosen candidate, -1 when none
+float64[] delta_cmd_rad                 # candidate propulsion angles [rad]
+float64[] n_cmd_rps                     # candidate thruster speeds [r/s]
+bool[] eliminated                       # removed by the stop-distance test, eq. (19)
+float64[] attainability                 # f1, eq. (17) [rad]
+float64[] safety                        # f2, eq. (18) [m]
+float64[] compliance                    # f3, eq. (20) [rad]
+float64[] stability                     # f4, eq. (21) [rad]
+float64[] rapidity                      # f5, eq. (22) [m/s]
+float64[] quality                       # f_Q, eq. (24), normalized per eq. (23)
+float64 compute_time_ms                 # wall time of the decision [ms]

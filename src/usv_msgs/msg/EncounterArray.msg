@@ -1,0 +1,4 @@
+# Encounters of the own ship with every tracked target at header.stamp.
+
+std_msgs/Header header
+Encounter[] encounters

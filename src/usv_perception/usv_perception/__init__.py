@@ -1,0 +1,3 @@
+"""
+Perception layer: target tracker (reports to tracks), AIS NMEA input (pyais), geodesy.
+"""
