@@ -1,0 +1,223 @@
+"""
+rosbag2 MCAP bags of usv-cas through rosbags: the type store, a writer, a reader and a message builder.
+
+Pure Python (no rclpy): the in-process loop writes ``run.mcap`` with it, the recorder node writes the
+serialized messages it receives, and tests and ``usv-cas replay`` read bags back. The usv_msgs types are
+registered from the ``.msg`` files themselves (``usv_bringup/msg`` is a link to ``src/usv_msgs/msg``),
+so bag schemas and RIHS01 type hashes are those of the built interfaces.
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+from collections.abc import Iterable, Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from rosbags.interfaces import (
+    Nodetype,
+    Qos,
+    QosDurability,
+    QosHistory,
+    QosLiveliness,
+    QosReliability,
+    QosTime,
+)
+from rosbags.rosbag2 import Reader, Writer
+from rosbags.rosbag2.enums import StoragePlugin
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+from rosbags.typesys.store import Typestore
+
+MSG_PACKAGE = "usv_msgs"
+
+
+class BagError(Exception):
+    """A bag cannot be written or read (names the bag and what went wrong)."""
+
+
+def msg_dir() -> Path:
+    """Directory of the usv_msgs ``.msg`` files (the installed share/ copy or the source tree)."""
+    here = Path(__file__).resolve().parent / "msg"
+    if here.is_dir():
+        return here
+    try:  # a native install without the source link
+        from ament_index_python.packages import get_package_share_directory
+
+        return Path(get_package_share_directory(MSG_PACKAGE)) / "msg"
+    except (ImportError, LookupError) as exc:
+        raise BagError(f"cannot find the {MSG_PACKAGE} .msg files") from exc
+
+
+@functools.cache
+def typestore() -> Typestore:
+    """A Jazzy type store with every usv_msgs type registered from its ``.msg`` file."""
+    store = get_typestore(Stores.ROS2_JAZZY)
+    types: dict[str, Any] = {}
+    for path in sorted(msg_dir().glob("*.msg")):
+        types.update(get_types_from_msg(path.read_text(), f"{MSG_PACKAGE}/msg/{path.stem}"))
+    store.register(types)
+    return store
+
+
+def build(msgtype: str, fields: dict[str, Any] | None = None) -> Any:
+    """
+    A rosbags message of ``msgtype`` from a nested field dict; missing fields get zero values.
+
+    Sequences of messages are lists of dicts; numeric sequences may be lists or arrays.
+    """
+    store = typestore()
+    cls = store.types[msgtype]
+    fields = fields or {}
+    unknown = set(fields) - {f.name for f in dataclasses.fields(cls)}
+    if unknown:
+        raise KeyError(f"{msgtype} has no field(s) {sorted(unknown)}")
+    _consts, fielddefs = store.fielddefs[msgtype]
+    values = {}
+    for name, (kind, detail) in fielddefs:
+        values[name] = _value(store, kind, detail, fields.get(name))
+    return cls(**values)
+
+
+_PRIMITIVE_DTYPES = {
+    "bool": np.bool_, "byte": np.uint8, "char": np.uint8, "int8": np.int8, "uint8": np.uint8,
+    "int16": np.int16, "uint16": np.uint16, "int32": np.int32, "uint32": np.uint32, "int64": np.int64,
+    "uint64": np.uint64, "float32": np.float32, "float64": np.float64,
+}
+
+
+def _value(store: Typestore, kind: int, detail: Any, value: Any) -> Any:
+    if kind == Nodetype.BASE:
+        name = detail[0]
+        if name == "string":
+            return "" if value is None else str(value)
+        if name == "bool":
+            return bool(value) if value is not None else False
+        if name in ("float32", "float64"):
+            return float(value) if value is not None else 0.0
+        return int(value) if value is not None else 0
+    if kind == Nodetype.NAME:
+        return build(detail, value if isinstance(value, dict) else {})
+    # arrays and sequences: detail = ((elemkind, elemdetail), length)
+    (ekind, edetail), _length = detail
+    items = [] if value is None else value
+    if ekind == Nodetype.BASE and edetail[0] in _PRIMITIVE_DTYPES:
+        return np.asarray(items, dtype=_PRIMITIVE_DTYPES[edetail[0]])
+    return [_value(store, ekind, edetail, item) for item in items]
+
+
+_QOS_KIND = {
+    # name: (reliability, durability, depth)
+    "reliable": (QosReliability.RELIABLE, QosDurability.VOLATILE, 10),
+    "reliable1": (QosReliability.RELIABLE, QosDurability.VOLATILE, 1),
+    "default": (QosReliability.RELIABLE, QosDurability.VOLATILE, 10),
+    "latched": (QosReliability.RELIABLE, QosDurability.TRANSIENT_LOCAL, 1),
+    "clock": (QosReliability.BEST_EFFORT, QosDurability.VOLATILE, 1),
+}
+
+
+def qos_profile(kind: str) -> Qos:
+    """The rosbags QoS record of a named profile (``reliable``, ``latched``, ``clock``, ...)."""
+    try:
+        reliability, durability, depth = _QOS_KIND[kind]
+    except KeyError:
+        raise BagError(f"unknown QoS kind {kind!r}; expected one of {sorted(_QOS_KIND)}") from None
+    zero = QosTime(sec=0, nsec=0)
+    return Qos(QosHistory.KEEP_LAST, depth, reliability, durability, zero, zero, QosLiveliness.AUTOMATIC,
+               zero, False)
+
+
+class BagWriter:
+    """
+    Write a rosbag2 MCAP bag (``ros2 bag info`` reads it) topic by topic.
+
+    Parameters
+    ----------
+    path : Path
+        Bag directory to create (must not exist).
+    """
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        try:
+            self._writer = Writer(self.path, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP)
+            self._writer.open()
+        except Exception as exc:  # rosbags raises WriterError and OSError
+            raise BagError(f"{self.path}: cannot create bag: {exc}") from exc
+        self._connections: dict[str, Any] = {}
+        self._store = typestore()
+
+    def add_topic(self, topic: str, msgtype: str, qos: str = "default") -> None:
+        """Declare ``topic`` of ``msgtype`` (``pkg/msg/Name``) with a named QoS profile."""
+        if topic in self._connections:
+            return
+        self._connections[topic] = self._writer.add_connection(
+            topic, msgtype, typestore=self._store, offered_qos_profiles=[qos_profile(qos)]
+        )
+
+    def has_topic(self, topic: str) -> bool:
+        """Whether ``topic`` was declared."""
+        return topic in self._connections
+
+    def write(self, topic: str, t_ns: int, msg: Any) -> None:
+        """Serialize ``msg`` (a rosbags message) and write it at ``t_ns``."""
+        conn = self._connections[topic]
+        self._writer.write(conn, int(t_ns), self._store.serialize_cdr(msg, conn.msgtype))
+
+    def write_fields(self, topic: str, t_ns: int, fields: dict[str, Any]) -> None:
+        """Build a message of the topic's type from ``fields`` and write it."""
+        self.write(topic, t_ns, build(self._connections[topic].msgtype, fields))
+
+    def write_raw(self, topic: str, t_ns: int, data: bytes) -> None:
+        """Write already CDR-serialized bytes (what a raw rclpy subscription delivers)."""
+        self._writer.write(self._connections[topic], int(t_ns), data)
+
+    def flush(self) -> None:
+        """Push every message written so far to the file (closes the pending MCAP chunk)."""
+        storage = self._writer.storage
+        if storage is not None and storage.chunk.bio.tell():
+            storage.close_chunk()
+        if storage is not None:
+            storage.bio.flush()
+
+    def close(self) -> None:
+        """Finish the bag (summary, metadata.yaml)."""
+        self._writer.close()
+
+    def __enter__(self) -> BagWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def read_messages(path: str | Path, topics: Iterable[str] | None = None
+                  ) -> Iterator[tuple[str, str, int, Any]]:
+    """
+    Yield ``(topic, msgtype, t_ns, msg)`` from a rosbag2 bag (directory or ``.mcap`` file) in time order.
+
+    Messages are deserialized with :func:`typestore`.
+    """
+    path = Path(path)
+    bag_dir = path.parent if path.suffix == ".mcap" and not (path / "metadata.yaml").exists() else path
+    store = typestore()
+    wanted = set(topics) if topics is not None else None
+    try:
+        reader = Reader(bag_dir)
+        reader.open()
+    except Exception as exc:
+        raise BagError(f"{path}: cannot open bag: {exc}") from exc
+    try:
+        conns = [c for c in reader.connections if wanted is None or c.topic in wanted]
+        for conn, t_ns, raw in reader.messages(connections=conns):
+            yield conn.topic, conn.msgtype, t_ns, store.deserialize_cdr(raw, conn.msgtype)
+    finally:
+        reader.close()
+
+
+def topic_types(path: str | Path) -> dict[str, str]:
+    """``{topic: msgtype}`` of a bag."""
+    path = Path(path)
+    bag_dir = path.parent if path.suffix == ".mcap" and not (path / "metadata.yaml").exists() else path
+    with Reader(bag_dir) as reader:
+        return {c.topic: c.msgtype for c in reader.connections}
