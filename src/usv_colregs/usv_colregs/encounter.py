@@ -1,0 +1,361 @@
+"""
+COLREGs encounter classification, roles and required actions (Sun et al. 2018, Sect. IV-A, eq. 13).
+
+Frame: NED earth frame (x north, y east) [m], courses clockwise from north [rad], speeds over ground
+[m/s]. For the own ship O and a target T, with p = S_T - S_O:
+
+* beta   = bearing of T from O's bow, clockwise, in [0, 2 pi)          (relative bearing)
+* beta_T = bearing of O from T's bow, clockwise, in [0, 2 pi)          (where O lies as seen from T)
+* psi_TO = psi_T - psi_O wrapped to [0, 2 pi)                          (relative course)
+
+Regions by beta (the paper's Fig. 10 draws the bow at 90 deg, so its boundaries {67.5, 112.5, 202.5,
+337.5} deg are these minus 90 deg, wrapped; all values are parameters of ``ColregsConfig``):
+
+* R1 head sector  |beta| <= 22.5 deg                  (paper's {67.5, 112.5}; Rule 14(c) enlarged)
+* R2 starboard    22.5 deg < beta < 112.5 deg
+* R3 astern       112.5 deg <= beta <= 247.5 deg      (paper's {202.5, 337.5}; Rule 13(b): more than
+                                                       22.5 deg abaft the beam)
+* R4 port         247.5 deg < beta < 337.5 deg
+
+The same sectors are applied to beta_T (the own ship as seen from the target). "Side" of an angle is
++1 (starboard, 0 < beta < 180 deg), -1 (port, 180 < beta < 360 deg) or 0 (on the fore-and-aft line).
+
+Definition, evaluated in this order (the first branch that holds decides):
+
+0. SF, role NONE -- no risk of collision by eq. (13): outside the detection area, or not
+   |DCPA| < DCPA_max, or not 0 < TCPA < TCPA_min (this includes every opening geometry, TCPA <= 0).
+1. HO, role GIVE_WAY -- Rule 14(a), (b): T in O's R1, O in T's R1 (each sees the other ahead or
+   nearly ahead) and nearly reciprocal courses, |psi_TO - 180 deg| <= head_on_course_tol (22.5 deg).
+2. OT, role GIVE_WAY -- Rule 13(a), (b): O lies in T's R3 (O comes up from more than 22.5 deg abaft
+   T's beam) and O is faster than T. Rule 13(a) puts overtaking before the crossing rules.
+3. OT, role STAND_ON -- Rule 13, seen from T: T lies in O's R3 and T is faster than O (T overtakes O;
+   O stands on by Rule 17).
+4. Crossing by sides, d = side(beta) - side(beta_T):
+   RCS, role GIVE_WAY if d > 0 -- Rule 15: T on O's starboard side and O on T's port side (or one of
+   the two on the other's fore-and-aft line); O keeps out of the way.
+   LCS, role STAND_ON if d < 0 -- Rules 15, 17: T on O's port side, O on T's starboard side; O stands
+   on and acts alone only in extremis.
+5. HO, role GIVE_WAY if d == 0 -- Rule 14(c): each vessel sees the other on the same side (both to
+   starboard or both to port): Rule 15 would make both keep out of the way (or neither), which is not a
+   crossing but a doubtful meeting; "in doubt ... assume that it does exist", so both alter to starboard.
+
+Boundaries: the sector tests are inclusive on the side Rule 14(c) and 13(c) name for doubt (an R1
+boundary counts as head sector, an R3 boundary as astern, |psi_TO - 180| equal to the tolerance as
+reciprocal), and every angle test has a slack of ``ANGLE_EPS_RAD`` (1e-9 rad) so that a geometry built on
+a boundary is not flipped by rounding. HO at an HO/crossing boundary follows.
+
+Properties (tested): swapping O and T gives HO <-> HO, RCS <-> LCS, OT give-way <-> OT stand-on and
+SF <-> SF (every branch is symmetric or antisymmetric under the swap, and |DCPA|, TCPA and the range are
+swap invariant); rotating the whole scene leaves the answer unchanged (only relative angles enter),
+away from the measure-zero boundaries where rounding can move an angle across.
+
+Hysteresis (:class:`EncounterTracker`): the situation and role found when a target first becomes risky
+are kept for as long as eq. (13) holds without a break, whatever the geometry does meanwhile; when the
+risk clears the memory is dropped and the next onset is classified afresh.
+"""
+from __future__ import annotations
+
+import enum
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import ColregsConfig
+from .cpa import _cpa_core
+from .errors import ColregsInputError
+from .types import Encounter, Role, Situation, VesselState
+from .validation import state_arrays, validate_arrays, validate_state
+
+#: Slack of every angular boundary test [rad]; absorbs the rounding of atan2 and of the wraps.
+ANGLE_EPS_RAD = 1e-9
+
+_TWO_PI = 2.0 * math.pi
+_SF, _HO, _OT, _LCS, _RCS = (int(s) for s in (Situation.SF, Situation.HO, Situation.OT, Situation.LCS,
+                                              Situation.RCS))
+_NONE, _GIVE_WAY, _STAND_ON = int(Role.NONE), int(Role.GIVE_WAY), int(Role.STAND_ON)
+
+
+class Action(enum.IntEnum):
+    """What the own ship must do in an encounter, for the controller (eq. 20 and Rules 13-17)."""
+
+    NONE = 0                #: SF: no collision-avoidance action required
+    ALTER_TO_STARBOARD = 1  #: HO (Rule 14(a)) and RCS (Rules 15, 16): alter course to starboard
+    KEEP_CLEAR = 2          #: OT give-way (Rule 13(a)): keep out of the way, on either side
+    STAND_ON = 3            #: LCS, OT stand-on (Rule 17(a)(i)): keep course and speed; act alone only
+                            #: in extremis (Rule 17(a)(ii), (b)); in a crossing not to port (17(c))
+
+
+_ACTIONS = {
+    (Situation.SF, Role.NONE): Action.NONE,
+    (Situation.HO, Role.GIVE_WAY): Action.ALTER_TO_STARBOARD,
+    (Situation.RCS, Role.GIVE_WAY): Action.ALTER_TO_STARBOARD,
+    (Situation.OT, Role.GIVE_WAY): Action.KEEP_CLEAR,
+    (Situation.OT, Role.STAND_ON): Action.STAND_ON,
+    (Situation.LCS, Role.STAND_ON): Action.STAND_ON,
+}
+
+
+def required_action(situation: Situation | int, role: Role | int) -> Action:
+    """
+    The action COLREGs require of the own ship for a (situation, role) pair.
+
+    HO and RCS: alter to starboard (Rules 14(a), 15; the paper's eq. 20 rewards exactly this); OT
+    give-way: keep clear on either side (Rule 13); LCS and OT stand-on: stand on, act alone only in
+    extremis (Rule 17(a)(ii), (b)); SF: none.
+
+    Raises
+    ------
+    ColregsInputError
+        For a pair this module never produces (e.g. LCS with role GIVE_WAY).
+    """
+    try:
+        return _ACTIONS[(Situation(situation), Role(role))]
+    except (KeyError, ValueError) as exc:
+        raise ColregsInputError(f"no COLREGs action defined for situation {situation!r} with role "
+                                f"{role!r}") from exc
+
+
+def _wrap(a: np.ndarray) -> np.ndarray:
+    """Wrap to [0, 2 pi)."""
+    w = np.mod(a, _TWO_PI)
+    return np.where(w >= _TWO_PI, 0.0, w)
+
+
+def _signed(a: np.ndarray) -> np.ndarray:
+    """Wrap to [-pi, pi)."""
+    return np.mod(a + math.pi, _TWO_PI) - math.pi
+
+
+def _side(beta: np.ndarray) -> np.ndarray:
+    s = _signed(beta)
+    off_line = (np.abs(s) > ANGLE_EPS_RAD) & (np.abs(s) < math.pi - ANGLE_EPS_RAD)
+    return np.where(off_line, np.sign(s), 0.0)
+
+
+def region_of(beta: float | np.ndarray, config: ColregsConfig | None = None) -> np.ndarray:
+    """
+    Region 1-4 (R1 head, R2 starboard, R3 astern, R4 port) of a relative bearing ``beta`` [rad].
+    """
+    cfg = config or ColregsConfig()
+    b = _wrap(np.asarray(beta, dtype=float))
+    head = np.abs(_signed(b)) <= cfg.head_sector_rad + ANGLE_EPS_RAD
+    a3 = cfg.astern_sector_start_rad
+    astern = (b >= a3 - ANGLE_EPS_RAD) & (b <= _TWO_PI - a3 + ANGLE_EPS_RAD)
+    return np.where(head, 1, np.where(astern, 3, np.where(b < math.pi, 2, 4)))
+
+
+@dataclass(frozen=True)
+class EncounterArrays:
+    """
+    Assessment of many targets at once; every array has the broadcast shape of the inputs.
+
+    Attributes
+    ----------
+    situation, role : ndarray of int8
+        :class:`Situation` and :class:`Role` values; SF / NONE where there is no risk.
+    geometric_situation, geometric_role : ndarray of int8
+        The classification branches 1-5 of the module docstring as if eq. (13) held (what the
+        situation would be at a risk onset now).
+    risk : ndarray of bool
+        Eq. (13) inside the detection area.
+    in_detection_area : ndarray of bool
+        Range <= detection_range_m.
+    dcpa, tcpa, range : ndarray
+        Signed DCPA [m], TCPA [s], centre distance [m] (:mod:`usv_colregs.cpa`).
+    bearing : ndarray
+        Relative bearing beta of the target from the own bow, [0, 2 pi) [rad].
+    target_bearing : ndarray
+        Relative bearing beta_T of the own ship from the target's bow, [0, 2 pi) [rad].
+    relative_course : ndarray
+        psi_T - psi_O in [0, 2 pi) [rad].
+    """
+
+    situation: np.ndarray
+    role: np.ndarray
+    geometric_situation: np.ndarray
+    geometric_role: np.ndarray
+    risk: np.ndarray
+    in_detection_area: np.ndarray
+    dcpa: np.ndarray
+    tcpa: np.ndarray
+    range: np.ndarray
+    bearing: np.ndarray
+    target_bearing: np.ndarray
+    relative_course: np.ndarray
+
+    def __len__(self) -> int:
+        return int(np.size(self.situation))
+
+    def encounter(self, index: int, target_id: str = "") -> Encounter:
+        """The :class:`Encounter` of one target (1-D results)."""
+        return Encounter(
+            target_id=target_id,
+            situation=Situation(int(self.situation[index])),
+            role=Role(int(self.role[index])),
+            risk=bool(self.risk[index]),
+            dcpa=float(self.dcpa[index]),
+            tcpa=float(self.tcpa[index]),
+            range=float(self.range[index]),
+            bearing=float(self.bearing[index]),
+        )
+
+
+def _classify_core(ox, oy, oc, os_, tx, ty, tc, ts, cfg: ColregsConfig) -> EncounterArrays:
+    """Branches 0-5 of the module docstring on validated, broadcast arrays."""
+    px = tx - ox
+    py = ty - oy
+    cos_o, sin_o, cos_t, sin_t = np.cos(oc), np.sin(oc), np.cos(tc), np.sin(tc)
+    wx = ts * cos_t - os_ * cos_o
+    wy = ts * sin_t - os_ * sin_o
+    dcpa, tcpa, rng, _ = _cpa_core(px, py, oc, wx, wy)
+
+    theta = np.arctan2(py, px)  # true bearing of T from O
+    beta = _wrap(theta - oc)
+    beta_t = _wrap(theta + math.pi - tc)
+    rel = _wrap(tc - oc)
+
+    eps = ANGLE_EPS_RAD
+    hs = cfg.head_sector_rad + eps
+    a3 = cfg.astern_sector_start_rad
+    head_o = np.abs(_signed(beta)) <= hs
+    head_t = np.abs(_signed(beta_t)) <= hs
+    reciprocal = np.abs(_signed(rel - math.pi)) <= cfg.head_on_course_tol_rad + eps
+    astern_o = (beta >= a3 - eps) & (beta <= _TWO_PI - a3 + eps)      # T abaft O's beam
+    astern_t = (beta_t >= a3 - eps) & (beta_t <= _TWO_PI - a3 + eps)  # O abaft T's beam
+
+    ho = head_o & head_t & reciprocal
+    ot_give = ~ho & astern_t & (os_ > ts)
+    ot_stand = ~ho & ~ot_give & astern_o & (ts > os_)
+    crossing = ~(ho | ot_give | ot_stand)
+    d = _side(beta) - _side(beta_t)
+
+    geo_sit = np.full(np.shape(rng), _HO, dtype=np.int8)
+    geo_sit[ot_give | ot_stand] = _OT
+    geo_sit[crossing & (d > 0)] = _RCS
+    geo_sit[crossing & (d < 0)] = _LCS
+    geo_role = np.where(ot_stand | (crossing & (d < 0)), _STAND_ON, _GIVE_WAY).astype(np.int8)
+
+    in_area = rng <= cfg.detection_range_m
+    risk = in_area & (np.abs(dcpa) < cfg.dcpa_max_m) & (tcpa > 0.0) & (tcpa < cfg.tcpa_min_s)
+    situation = np.where(risk, geo_sit, _SF).astype(np.int8)
+    role = np.where(risk, geo_role, _NONE).astype(np.int8)
+    return EncounterArrays(situation=situation, role=role, geometric_situation=geo_sit,
+                           geometric_role=geo_role, risk=risk, in_detection_area=in_area, dcpa=dcpa,
+                           tcpa=tcpa, range=rng, bearing=beta, target_bearing=beta_t,
+                           relative_course=rel)
+
+
+def classify_arrays(own_x, own_y, own_course, own_speed, target_x, target_y, target_course, target_speed,
+                    config: ColregsConfig | None = None) -> EncounterArrays:
+    """
+    Vectorised stateless classification (module docstring) of arrays that broadcast together.
+
+    Parameters
+    ----------
+    own_x, own_y, own_course, own_speed : array_like
+        Own-ship north, east [m], course [rad, clockwise from north, in [0, 2 pi]], speed [m/s].
+    target_x, target_y, target_course, target_speed : array_like
+        The same for the targets.
+    config : ColregsConfig, optional
+
+    Raises
+    ------
+    ColregsInputError
+        NaN or infinite values, negative speeds, courses outside [0, 2 pi].
+    """
+    cfg = config or ColregsConfig()
+    arrays = validate_arrays(
+        own_x=own_x, own_y=own_y, own_course=own_course, own_speed=own_speed,
+        target_x=target_x, target_y=target_y, target_course=target_course, target_speed=target_speed)
+    return _classify_core(*arrays, cfg)
+
+
+def classify_encounters(own: VesselState, targets: Sequence[VesselState],
+                        config: ColregsConfig | None = None) -> EncounterArrays:
+    """Stateless classification of every target against ``own`` (arrays of length ``len(targets)``)."""
+    validate_state(own, "own ship")
+    tx, ty, tc, ts = state_arrays(targets)
+    return _classify_core(np.float64(own.x), np.float64(own.y), np.float64(own.course),
+                          np.float64(own.speed), tx, ty, tc, ts, config or ColregsConfig())
+
+
+def classify_encounter(own: VesselState, target: VesselState,
+                       config: ColregsConfig | None = None) -> Encounter:
+    """
+    Stateless classification of one pair (module docstring): situation, role, risk, DCPA, TCPA.
+
+    A target outside the detection area is SF with ``risk=False``.
+    """
+    validate_state(target, "target")
+    return classify_encounters(own, [target], config).encounter(0, target.id)
+
+
+class EncounterTracker:
+    """
+    Stateful assessment with hysteresis: the situation and role of a risky target are frozen at the
+    risk onset and kept until eq. (13) no longer holds (then forgotten).
+
+    Targets outside the detection area are not assessed (left out of the result) and forgotten, as are
+    targets absent from a call. A call with ``t`` earlier than the previous one (a restarted run or a
+    time jump back) clears the memory first.
+    """
+
+    def __init__(self, config: ColregsConfig | None = None) -> None:
+        self.config = config or ColregsConfig()
+        self._memory: dict[str, tuple[Situation, Role, float]] = {}
+        self._last_t: float | None = None
+
+    def reset(self) -> None:
+        """Forget every target."""
+        self._memory.clear()
+        self._last_t = None
+
+    def onset_time(self, target_id: str) -> float | None:
+        """Time of the current risk onset of ``target_id`` [s], or None when it is not at risk."""
+        entry = self._memory.get(target_id)
+        return None if entry is None else entry[2]
+
+    def assess(self, own: VesselState, targets: Sequence[VesselState], t: float) -> list[Encounter]:
+        """
+        Assess ``targets`` at time ``t`` [s]; one :class:`Encounter` per target inside the detection
+        area, in input order.
+
+        Raises
+        ------
+        ColregsInputError
+            Bad state values, a non-finite ``t`` or two targets with the same id.
+        """
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t):
+            raise ColregsInputError(f"t: must be a finite time in seconds, got {t!r}")
+        ids = [s.id for s in targets]
+        if len(set(ids)) != len(ids):
+            seen: set[str] = set()
+            dup = next(i for i in ids if i in seen or seen.add(i))
+            raise ColregsInputError(f"targets: duplicate target id {dup!r}")
+        if self._last_t is not None and t < self._last_t:
+            self._memory.clear()
+        self._last_t = float(t)
+        res = classify_encounters(own, targets, self.config)
+        memory: dict[str, tuple[Situation, Role, float]] = {}
+        out: list[Encounter] = []
+        in_area = res.in_detection_area.tolist()
+        risk = res.risk.tolist()
+        sit = res.situation.tolist()
+        role = res.role.tolist()
+        dcpa, tcpa, rng, brg = (res.dcpa.tolist(), res.tcpa.tolist(), res.range.tolist(),
+                                res.bearing.tolist())
+        for i, tid in enumerate(ids):
+            if not in_area[i]:
+                continue
+            if risk[i]:
+                entry = self._memory.get(tid) or (Situation(sit[i]), Role(role[i]), float(t))
+                memory[tid] = entry
+                s, r = entry[0], entry[1]
+            else:
+                s, r = Situation.SF, Role.NONE
+            out.append(Encounter(target_id=tid, situation=s, role=r, risk=risk[i], dcpa=dcpa[i],
+                                 tcpa=tcpa[i], range=rng[i], bearing=brg[i]))
+        self._memory = memory
+        return out
