@@ -1,0 +1,196 @@
+"""
+Parameters of the FCS-MPC collision-avoidance system (Sun et al. 2018, Sect. V, Table 2).
+
+Every default is the paper's (DESIGN.md, "Paper defaults"). SI units and radians inside; the mapping
+loader (scenario ``cas:`` blocks) also accepts ``*_deg`` / ``*_deg_s`` spellings of the angle fields
+and ``*_rpm`` / ``*_rpm_s`` spellings of the thruster-speed fields.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from .errors import ConfigError
+
+#: Hull length of the Lanxin USV [m] (Table 2 / DESIGN.md); the own-ship radius is L/2 (eq. 25).
+LANXIN_LENGTH_M = 7.02
+
+
+@dataclass(frozen=True)
+class FcsMpcConfig:
+    """
+    FCS-MPC parameters (Table 2 defaults).
+
+    Attributes
+    ----------
+    delta_rate_radps : float
+        Change rate of the propulsion angle command, delta-dot in eq. (14) [rad/s] (5 deg/s).
+    delta_step_rad : float
+        Discrete propulsion angle delta_d, eq. (16) [rad] (1 deg).
+    delta_max_rad : float
+        Maximum propulsion angle delta_m, eq. (15) and (21) [rad] (30 deg).
+    n_rate_rps2 : float
+        Change rate of the thruster speed, n-dot in eq. (14) [r/s^2] (6.7).
+    n_step_rps : float
+        Discrete thruster speed n_d, eq. (16) [r/s] (1.7 = 100 r/min).
+    n_max_rps : float
+        Maximum thruster speed n_max, eq. (15) [r/s] (66.7 = 4000 r/min).
+    prediction_time_s : float
+        Prediction time t_p [s] (15).
+    control_interval_s : float
+        Control update interval Delta t, eq. (14) [s] (1).
+    integration_step_s : float
+        Step of the model integration over the prediction [s]; must divide the prediction time.
+    safety_sample_s : float
+        Interval between the predicted positions at which obstacle clearance is evaluated; between two
+        samples the own ship and each target move on straight lines and the exact minimum of the
+        distance over each piece is taken [s]. A multiple of ``integration_step_s``.
+    distance_range_m : float
+        Distance range d_r of eq. (18): obstacles farther than this do not enter do_i [m] (200).
+    d_max_m : float
+        d_max of eq. (18), the safety value when no obstacle is within d_r [m] (= d_r).
+    weights : tuple of 5 float
+        (alpha, beta, gamma, lambda, zeta) of eq. (24) (1.0, 2.0, 1.0, 0.5, 0.25).
+    own_radius_m : float
+        Own-ship radius R_USV of eq. (25) [m] (L/2 = 3.51).
+    dcpa_max_m, tcpa_min_s : float
+        Eq. (13) thresholds (300 m, 30 s); used only when the controller assesses risk itself (it
+        normally consumes the COLREGs layer's Encounter.risk).
+    """
+
+    delta_rate_radps: float = math.radians(5.0)
+    delta_step_rad: float = math.radians(1.0)
+    delta_max_rad: float = math.radians(30.0)
+    n_rate_rps2: float = 6.7
+    n_step_rps: float = 1.7
+    n_max_rps: float = 4000.0 / 60.0
+    prediction_time_s: float = 15.0
+    control_interval_s: float = 1.0
+    integration_step_s: float = 0.1
+    safety_sample_s: float = 0.5
+    distance_range_m: float = 200.0
+    d_max_m: float = 200.0
+    weights: tuple[float, float, float, float, float] = (1.0, 2.0, 1.0, 0.5, 0.25)
+    own_radius_m: float = LANXIN_LENGTH_M / 2.0
+    dcpa_max_m: float = 300.0
+    tcpa_min_s: float = 30.0
+
+    def __post_init__(self) -> None:
+        self.validate()
+
+    # ------------------------------------------------------------------ derived quantities
+    @property
+    def prediction_steps(self) -> int:
+        """Integration steps over the prediction time."""
+        return round(self.prediction_time_s / self.integration_step_s)
+
+    @property
+    def safety_stride(self) -> int:
+        """Integration steps between two clearance samples."""
+        return round(self.safety_sample_s / self.integration_step_s)
+
+    # ------------------------------------------------------------------ validation
+    def validate(self) -> None:
+        """Raise :class:`ConfigError` naming the first field that is malformed or out of range."""
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if f.name == "weights":
+                if not isinstance(value, (tuple, list)) or len(value) != 5:
+                    raise ConfigError(f"CAS parameter 'weights' must be 5 numbers, got {value!r}")
+                ws = tuple(_number(w, "weights") for w in value)
+                if any(w < 0.0 for w in ws) or sum(ws) <= 0.0:
+                    raise ConfigError(f"CAS parameter 'weights' must be >= 0 and not all 0, got {value!r}")
+                object.__setattr__(self, "weights", ws)
+                continue
+            value = _number(value, f.name)
+            if value <= 0.0:
+                raise ConfigError(f"CAS parameter {f.name!r} must be > 0, got {value!r}")
+            object.__setattr__(self, f.name, value)
+        if self.delta_max_rad > math.radians(90.0):
+            raise ConfigError(f"CAS parameter 'delta_max_rad' must be <= pi/2, got {self.delta_max_rad!r}")
+        for name in ("prediction_time_s", "safety_sample_s"):
+            ratio = getattr(self, name) / self.integration_step_s
+            if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
+                raise ConfigError(f"CAS parameter {name!r} ({getattr(self, name)}) must be a whole multiple "
+                                  f"of integration_step_s ({self.integration_step_s})")
+        if self.safety_sample_s > self.prediction_time_s:
+            raise ConfigError("CAS parameter 'safety_sample_s' must not exceed prediction_time_s")
+        if self.prediction_steps > 100_000:
+            raise ConfigError(f"prediction of {self.prediction_steps} steps is too long (> 100000)")
+
+    def replace(self, **changes: Any) -> FcsMpcConfig:
+        """Return a copy with ``changes`` applied (validated)."""
+        unknown = set(changes) - {f.name for f in dataclasses.fields(self)}
+        if unknown:
+            raise ConfigError(f"unknown CAS parameter(s): {', '.join(sorted(unknown))}")
+        return dataclasses.replace(self, **changes)
+
+    def as_dict(self) -> dict[str, Any]:
+        """The parameters as a plain dict (SI units, radians)."""
+        out: dict[str, Any] = dataclasses.asdict(self)
+        out["weights"] = list(self.weights)
+        return out
+
+    @classmethod
+    def from_mapping(cls, data: Mapping[str, Any] | None, source: str = "<mapping>") -> FcsMpcConfig:
+        """
+        Build from a scenario ``cas:`` mapping; unknown keys and bad values are errors naming ``source``.
+
+        Keys are the field names; angle fields may instead be given in degrees (``delta_step_deg``,
+        ``delta_rate_deg_s``, ``delta_max_deg``) and thruster speeds in r/min (``n_step_rpm``,
+        ``n_rate_rpm_s``, ``n_max_rpm``). Giving both spellings of one field is an error.
+        """
+        if data is None:
+            return cls()
+        if not isinstance(data, Mapping):
+            raise ConfigError(f"{source}: 'cas' must be a mapping, got {type(data).__name__}")
+        names = {f.name for f in dataclasses.fields(cls)}
+        values: dict[str, Any] = {}
+        for key, value in data.items():
+            if not isinstance(key, str):
+                raise ConfigError(f"{source}: CAS parameter names must be strings, got {key!r}")
+            if key in names:
+                target, scale = key, 1.0
+            elif key in _ALIASES:
+                target, scale = _ALIASES[key]
+            else:
+                known = sorted(names | set(_ALIASES))
+                raise ConfigError(f"{source}: unknown CAS parameter {key!r}; known: {known}")
+            if target in values:
+                raise ConfigError(f"{source}: CAS parameter {target!r} given twice (as {key!r})")
+            try:
+                if target == "weights":
+                    if not isinstance(value, (list, tuple)):
+                        raise ConfigError(f"'weights' must be a list of 5 numbers, got {value!r}")
+                    values[target] = tuple(_number(w, "weights") for w in value)
+                else:
+                    values[target] = _number(value, key) * scale
+            except ConfigError as exc:
+                raise ConfigError(f"{source}: {exc}") from None
+        try:
+            return cls(**values)
+        except ConfigError as exc:
+            raise ConfigError(f"{source}: {exc}") from None
+
+
+_DEG = math.pi / 180.0
+_ALIASES: dict[str, tuple[str, float]] = {
+    "delta_rate_deg_s": ("delta_rate_radps", _DEG),
+    "delta_step_deg": ("delta_step_rad", _DEG),
+    "delta_max_deg": ("delta_max_rad", _DEG),
+    "n_rate_rpm_s": ("n_rate_rps2", 1.0 / 60.0),
+    "n_step_rpm": ("n_step_rps", 1.0 / 60.0),
+    "n_max_rpm": ("n_max_rps", 1.0 / 60.0),
+}
+
+
+def _number(value: Any, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"CAS parameter {name!r} must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ConfigError(f"CAS parameter {name!r} must be finite, got {value!r}")
+    return value

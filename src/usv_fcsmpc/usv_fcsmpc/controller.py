@@ -1,0 +1,337 @@
+"""
+The finite-control-set MPC of Sun et al. 2018, Sect. V: one decision (delta_r, n) per control interval.
+
+Frame and units: NED earth frame (x north, y east), heading psi clockwise from north, SI units,
+radians; the own-ship state is usv_model's 10-vector ``[x, y, psi, u, v, r, delta, delta_dot, delta_r,
+n]``. Per decision (Sect. V-A): build the control set (eq. 14-16), predict every candidate with the
+usv_model kernels holding its command over the prediction time, score it with the quality function
+(eq. 17-24) and apply the best; an emergency manoeuvre when none survives.
+
+Choices the paper leaves open (each is a parameter or a documented rule)
+------------------------------------------------------------------------
+Control set, eq. (14)-(16)
+    Centred on the current *commands* (delta_r, n) = state[8], state[9] -- the slew limits of eq. (14)
+    act on the commands (usv_model integrates them exactly); every multiple of delta_d within
+    +-delta_dot Dt and of n_d within +-n_dot Dt, plus the reachable extremes +-delta_dot Dt, +-n_dot Dt
+    when they are not multiples (so the hardest deceleration is always available), clipped to eq. (15)
+    and de-duplicated. Table 2 gives 11 x 9 = 99 candidates; ``Decision.candidate_count`` reports c.
+    The current values are always a candidate.
+Prediction
+    Each candidate's command is held over the prediction time t_p (15 s) and integrated with the same
+    usv_model kernels the simulator runs (classic RK4 of eq. 3, 6-8 with exact command ramps), at
+    ``integration_step_s`` (0.1 s); nominal model, no disturbance (the controller does not know it).
+f1, eq. (17)
+    theta is the absolute angle, wrapped to [0, pi], between the predicted heading psi_p at the *end*
+    of the prediction and the navigation angle from the predicted end position to the goal.
+f2, eq. (18)
+    do_i is the minimum clearance over the whole prediction to every static obstacle (circles expanded
+    by R_USV + R_obst, eq. 25; polygons: distance to the boundary minus R_USV, negative inside) and
+    every target, predicted at constant course and speed over the same times (expanded by R_USV + the
+    target's radius). Between clearance samples (``safety_sample_s``) the relative motion is taken as
+    linear and its exact closest approach is used. Only values below d_r count; otherwise do_i = d_max,
+    and d_max defaults to d_r (200 m), so f2 = min(d_r, clearance).
+Eq. (19)
+    V_p is the predicted speed sqrt(u^2 + v^2) at the end of the prediction; V-dot is the model's
+    deceleration at n = 0 from that speed, d11 V / m11 (eq. 6 without thrust), hence
+    d_stop = m11 V / (2 d11) (1.56 s x V for the paper's hull). A candidate is eliminated when
+    d_stop > do_i, and also when do_i <= 0 (a predicted collision).
+f3, eq. (20)
+    Active when at least one encounter has ``risk`` (eq. 13, judged by the COLREGs layer) and is HO or
+    RCS; then f3 = delta_i - delta for delta_i > delta, else 0, with delta the current command delta_r.
+f4, f5
+    f4 = delta_m - |delta_i| with the candidate's command; f5 = V_p as in eq. (19).
+Normalisation, eq. (23)
+    Over the surviving candidates; a sub-function whose sum is 0 (e.g. f3 when inactive) contributes 0.
+    All five are non-negative on survivors, so the sums are >= 0.
+Selection, eq. (24)
+    f_Q is maximised over the survivors; ties (relative 1e-12) go to the smallest |delta_i - delta|,
+    then the smallest |n_i - n|, then the lower index. Eliminated candidates get quality 0.
+Emergency
+    When no candidate survives (eq. 19 eliminates all, or all collide): hardest deceleration (the
+    set's lowest n) and, among those candidates, the propulsion angle with the largest clearance do_i,
+    ties to the most starboard angle. ``Decision.mode`` is EMERGENCY, ``chosen`` is -1, ``reason`` says
+    why and ``predicted_path`` is the emergency command's prediction.
+"""
+from __future__ import annotations
+
+import enum
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from usv_colregs.types import Encounter, Situation, VesselState
+from usv_model.dynamics import DELTA_R, PSI, STATE_SIZE, Disturbance, N, U, V, X, Y, simulate_held_batch
+from usv_model.params import ModelParams
+
+from .config import FcsMpcConfig
+from .errors import InputError
+from .obstacles import Obstacle, PackedObstacles, pack_obstacles, validate_obstacles
+from .quality import Scores, control_set, score_candidates, select_candidate
+from .safety import path_clearances
+
+
+class Mode(enum.IntEnum):
+    """Decision modes; the values equal usv_msgs/CasStatus MODE_*."""
+
+    NORMAL = 0
+    EMERGENCY = 1
+    STALE_INPUT = 2  # set by the node when its inputs are too old; never by FcsMpc.step
+
+
+@dataclass(frozen=True, eq=False)
+class Decision:
+    """
+    One FCS-MPC decision.
+
+    Attributes
+    ----------
+    delta_cmd, n_cmd : float
+        The command to apply: propulsion angle [rad], thruster speed [r/s].
+    mode : Mode
+    reason : str
+        Empty in NORMAL mode, else why.
+    candidate_delta, candidate_n : ndarray, shape (c,)
+        The control set [rad], [r/s].
+    eliminated : ndarray of bool, shape (c,)
+        Removed by eq. (19) or colliding.
+    attainability, safety, compliance, stability, rapidity : ndarray, shape (c,)
+        Raw f1..f5 of eq. (17)-(22) [rad, m, rad, rad, m/s].
+    quality : ndarray, shape (c,)
+        f_Q of eq. (24) (0 for eliminated candidates).
+    chosen : int
+        Index of the chosen candidate, -1 in EMERGENCY mode.
+    predicted_path : ndarray, shape (steps + 1, 2)
+        Predicted (north, east) positions of the applied command every integration step [m].
+    compute_time_s : float
+        Wall time of the decision [s].
+    """
+
+    delta_cmd: float
+    n_cmd: float
+    mode: Mode
+    reason: str
+    candidate_delta: np.ndarray
+    candidate_n: np.ndarray
+    eliminated: np.ndarray
+    attainability: np.ndarray
+    safety: np.ndarray
+    compliance: np.ndarray
+    stability: np.ndarray
+    rapidity: np.ndarray
+    quality: np.ndarray
+    chosen: int
+    predicted_path: np.ndarray
+    compute_time_s: float
+
+    @property
+    def candidate_count(self) -> int:
+        """Number c of candidates (eq. 16)."""
+        return int(self.candidate_delta.shape[0])
+
+
+def _finite_float(value: object, what: str) -> float:
+    try:
+        out = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be a number, got {value!r}") from None
+    if not math.isfinite(out):
+        raise InputError(f"{what} must be finite, got {value!r}")
+    return out
+
+
+def compliance_active(encounters: Sequence[Encounter]) -> bool:
+    """Eq. (20)'s condition: some encounter satisfies eq. (13) (``risk``) and is HO or RCS."""
+    return any(e.risk and e.situation in (Situation.HO, Situation.RCS) for e in encounters)
+
+
+def pack_targets(targets: Sequence[VesselState], own_radius: float) -> np.ndarray:
+    """Targets as rows [x, y, v_north, v_east, R_target + R_USV] (eq. 25), shape (nt, 5)."""
+    out = np.empty((len(targets), 5))
+    for k, tv in enumerate(targets):
+        vn, ve = tv.velocity
+        out[k] = (tv.x, tv.y, vn, ve, tv.radius + own_radius)
+    return out
+
+
+class FcsMpc:
+    """
+    The FCS-MPC decision layer (Sect. V).
+
+    Parameters
+    ----------
+    config : FcsMpcConfig, optional
+        Table 2 defaults.
+    model_params : ModelParams, optional
+        The prediction model (paper's Lanxin USV by default).
+    disturbance : Disturbance or str
+        Disturbance assumed by the prediction (``"none"``: the controller does not know it).
+    """
+
+    def __init__(self, config: FcsMpcConfig | None = None, model_params: ModelParams | None = None,
+                 disturbance: Disturbance | str = Disturbance.NONE) -> None:
+        self.config = config or FcsMpcConfig()
+        self.model_params = model_params or ModelParams()
+        self.disturbance = Disturbance.parse(disturbance)
+        self._p = self.model_params.to_array()
+        self._packed_key: tuple[Obstacle, ...] | None = None
+        self._packed: PackedObstacles = pack_obstacles(())
+
+    # ------------------------------------------------------------------ prediction
+    def predict(self, state: np.ndarray, t: float, delta: np.ndarray, n: np.ndarray) -> np.ndarray:
+        """Full predicted states of held candidates, shape (c, steps + 1, 10) (usv_model kernels)."""
+        cfg = self.config
+        out = np.empty((delta.shape[0], cfg.prediction_steps + 1, STATE_SIZE))
+        simulate_held_batch(state, np.ascontiguousarray(delta, dtype=np.float64),
+                            np.ascontiguousarray(n, dtype=np.float64), t, cfg.integration_step_s,
+                            cfg.prediction_steps, self._p, int(self.disturbance), out)
+        return out
+
+    def _pack(self, obstacles: tuple[Obstacle, ...]) -> PackedObstacles:
+        if self._packed_key is None or obstacles != self._packed_key:
+            self._packed = pack_obstacles(obstacles)
+            self._packed_key = obstacles
+        return self._packed
+
+    def clearances(self, px: np.ndarray, py: np.ndarray, targets: np.ndarray,
+                   packed: PackedObstacles) -> np.ndarray:
+        """Minimum clearance of each sampled path (c, m + 1) over obstacles and targets, capped at d_r."""
+        cfg = self.config
+        cap = cfg.distance_range_m
+        own = cfg.own_radius_m
+        circles = packed.circles
+        circ = np.empty((circles.shape[0], 3))
+        circ[:, :2] = circles[:, :2]
+        circ[:, 2] = circles[:, 2] + own
+        # exact global pruning: everything farther than cap from the bounding circle of all paths
+        xmin, xmax, ymin, ymax = px.min(), px.max(), py.min(), py.max()
+        cx, cy = 0.5 * (xmin + xmax), 0.5 * (ymin + ymax)
+        rho = 0.5 * math.hypot(xmax - xmin, ymax - ymin)
+        if circ.shape[0]:
+            lb = np.hypot(circ[:, 0] - cx, circ[:, 1] - cy) - rho - circ[:, 2]
+            keep = lb < cap
+            circ = circ[keep][np.argsort(lb[keep], kind="stable")]
+        tg = targets
+        if tg.shape[0]:
+            horizon = cfg.prediction_time_s
+            ax, ay = tg[:, 0] - cx, tg[:, 1] - cy
+            ex, ey = tg[:, 2] * horizon, tg[:, 3] * horizon
+            ee = ex * ex + ey * ey
+            s = np.clip(np.where(ee > 0.0, -(ax * ex + ay * ey) / np.where(ee > 0.0, ee, 1.0), 0.0), 0.0, 1.0)
+            lb = np.hypot(ax + s * ex, ay + s * ey) - rho - tg[:, 4]
+            keep = lb < cap
+            tg = np.ascontiguousarray(tg[keep][np.argsort(lb[keep], kind="stable")])
+        out = np.empty(px.shape[0])
+        path_clearances(px, py, cfg.safety_sample_s, np.ascontiguousarray(circ), tg, packed.poly_xy,
+                        packed.poly_start, packed.poly_bound, own, cap, out)
+        return out
+
+    # ------------------------------------------------------------------ decision
+    def step(self, state: np.ndarray, t: float, targets: Sequence[VesselState],
+             obstacles: Sequence[Obstacle], goal: tuple[float, float],
+             encounters: Sequence[Encounter] = ()) -> Decision:
+        """
+        Decide the command for the next control interval.
+
+        Parameters
+        ----------
+        state : ndarray, shape (10,)
+            Own-ship state (usv_model layout, NED, SI).
+        t : float
+            Time of the state [s].
+        targets : sequence of VesselState
+            Other vessels at time ``t`` (NED, course clockwise from north).
+        obstacles : sequence of CircleObstacle / PolygonObstacle
+            Static obstacles.
+        goal : (float, float)
+            Goal (north, east) [m].
+        encounters : sequence of Encounter
+            The COLREGs layer's assessment at ``t`` (eq. 13 risk and situation; eq. 20).
+
+        Raises
+        ------
+        InputError
+            When an input is malformed or not finite (names which).
+        """
+        t_start = time.perf_counter()
+        s, t, tgt, obs, goal_xy, enc = self._check_inputs(state, t, targets, obstacles, goal, encounters)
+        cfg = self.config
+        delta0 = min(max(float(s[DELTA_R]), -cfg.delta_max_rad), cfg.delta_max_rad)
+        n0 = min(max(float(s[N]), 0.0), cfg.n_max_rps)
+        delta, n = control_set(delta0, n0, cfg)
+        pred = self.predict(s, t, delta, n)
+        stride = cfg.safety_stride
+        px = np.ascontiguousarray(pred[:, ::stride, X])
+        py = np.ascontiguousarray(pred[:, ::stride, Y])
+        end = pred[:, -1, :]
+        speed = np.hypot(end[:, U], end[:, V])
+        clear = self.clearances(px, py, pack_targets(tgt, cfg.own_radius_m), self._pack(obs))
+        scores = score_candidates(end[:, X], end[:, Y], end[:, PSI], speed, clear, delta, delta0,
+                                  compliance_active(enc), goal_xy, cfg, self.model_params.m11,
+                                  self.model_params.d11)
+        chosen = select_candidate(scores, delta, n, delta0, n0)
+        if chosen >= 0:
+            mode, reason, applied = Mode.NORMAL, "", chosen
+        else:
+            applied = self._emergency_index(scores, delta, n)
+            mode = Mode.EMERGENCY
+            if np.all(scores.safety <= 0.0):
+                reason = "every candidate collides within the prediction"
+            else:
+                reason = "no candidate survives the stop-distance test, eq. (19)"
+        path = np.ascontiguousarray(pred[applied, :, :2])
+        return self._decision(float(delta[applied]), float(n[applied]), mode, reason, delta, n, scores,
+                              chosen, path, t_start)
+
+    @staticmethod
+    def _emergency_index(scores: Scores, delta: np.ndarray, n: np.ndarray) -> int:
+        slowest = np.flatnonzero(n == n.min())
+        best = np.max(scores.safety[slowest])
+        near = slowest[scores.safety[slowest] >= best - 1e-9]
+        return int(near[np.argmax(delta[near])])
+
+    @staticmethod
+    def _decision(delta_cmd: float, n_cmd: float, mode: Mode, reason: str, delta: np.ndarray, n: np.ndarray,
+                  scores: Scores, chosen: int, path: np.ndarray, t_start: float) -> Decision:
+        return Decision(delta_cmd, n_cmd, mode, reason, delta, n, scores.eliminated, scores.attainability,
+                        scores.safety, scores.compliance, scores.stability, scores.rapidity, scores.quality,
+                        chosen, path, time.perf_counter() - t_start)
+
+    @staticmethod
+    def _check_inputs(state: np.ndarray, t: float, targets: Sequence[VesselState],
+                      obstacles: Sequence[Obstacle], goal: tuple[float, float],
+                      encounters: Sequence[Encounter]):
+        try:
+            s = np.array(state, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise InputError(f"state must be {STATE_SIZE} numbers") from None
+        if s.shape != (STATE_SIZE,):
+            raise InputError(f"state must have shape ({STATE_SIZE},), got {s.shape}")
+        if not np.all(np.isfinite(s)):
+            bad = [i for i in range(STATE_SIZE) if not math.isfinite(s[i])]
+            raise InputError(f"state entries {bad} are not finite")
+        t = _finite_float(t, "t")
+        try:
+            gx, gy = goal
+        except (TypeError, ValueError):
+            raise InputError(f"goal must be (north, east), got {goal!r}") from None
+        goal_xy = (_finite_float(gx, "goal north"), _finite_float(gy, "goal east"))
+        tgt = tuple(targets)
+        for k, tv in enumerate(tgt):
+            if not isinstance(tv, VesselState):
+                raise InputError(f"targets[{k}] must be a VesselState, got {type(tv).__name__}")
+            for name in ("x", "y", "course", "speed", "radius"):
+                _finite_float(getattr(tv, name), f"targets[{k}] ({tv.id!r}) {name}")
+            if tv.radius < 0.0:
+                raise InputError(f"targets[{k}] ({tv.id!r}) radius must be >= 0, got {tv.radius!r}")
+        try:
+            obs = validate_obstacles(obstacles)
+        except ValueError as exc:
+            raise InputError(str(exc)) from exc
+        enc = tuple(encounters)
+        for k, e in enumerate(enc):
+            if not isinstance(e, Encounter):
+                raise InputError(f"encounters[{k}] must be an Encounter, got {type(e).__name__}")
+        return s, t, tgt, obs, goal_xy, enc

@@ -1,0 +1,194 @@
+"""
+Compiled kernels of the safety sub-function, eq. (18): the minimum clearance of each predicted path.
+
+Frame: NED, x north, y east [m]. A predicted path is given by positions sampled every ``ts`` seconds;
+between two samples the own ship is taken to move on a straight line (the chord of a turn of radius
+R over a sample spacing s deviates from the arc by s^2 / (8 R): 0.05 m at 11 m/s, 0.5 s and the
+tightest turn, R ~ 75 m), and every target moves at constant velocity, so over each piece the relative
+motion is linear and its closest approach is computed exactly. This is more accurate than taking the
+distance only at the samples (which misses up to half a sample spacing) and lets the samples be coarse.
+
+Clearances are distances minus the expanded radius RR_UO = R_USV + R_Obst of eq. (25): for circles and
+targets the centre distance minus (own radius + obstacle radius); for polygons the distance to the
+boundary minus the own radius, negative inside.
+
+Pruning is exact (branch and bound): each path lies inside the bounding circle of its samples, so an
+obstacle whose distance to that circle is already at least the best clearance found so far (initially
+the cap, the distance range d_r) cannot lower the minimum and is skipped.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from usv_model._jit import njit
+
+
+@njit(inline="always")
+def point_segment_distance(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """Distance [m] from point p to the segment a-b."""
+    ex = bx - ax
+    ey = by - ay
+    qx = px - ax
+    qy = py - ay
+    ee = ex * ex + ey * ey
+    t = 0.0
+    if ee > 0.0:
+        t = (qx * ex + qy * ey) / ee
+        if t < 0.0:
+            t = 0.0
+        elif t > 1.0:
+            t = 1.0
+    dx = qx - t * ex
+    dy = qy - t * ey
+    return math.sqrt(dx * dx + dy * dy)
+
+
+@njit(inline="always")
+def _orient(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> float:
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+
+
+@njit
+def segment_segment_distance(ax: float, ay: float, bx: float, by: float,
+                             cx: float, cy: float, dx: float, dy: float) -> float:
+    """Distance [m] between segments a-b and c-d (0 when they cross)."""
+    o1 = _orient(ax, ay, bx, by, cx, cy)
+    o2 = _orient(ax, ay, bx, by, dx, dy)
+    o3 = _orient(cx, cy, dx, dy, ax, ay)
+    o4 = _orient(cx, cy, dx, dy, bx, by)
+    if ((o1 > 0.0 and o2 < 0.0) or (o1 < 0.0 and o2 > 0.0)) and \
+            ((o3 > 0.0 and o4 < 0.0) or (o3 < 0.0 and o4 > 0.0)):
+        return 0.0
+    d = point_segment_distance(ax, ay, cx, cy, dx, dy)
+    d = min(d, point_segment_distance(bx, by, cx, cy, dx, dy))
+    d = min(d, point_segment_distance(cx, cy, ax, ay, bx, by))
+    return min(d, point_segment_distance(dx, dy, ax, ay, bx, by))
+
+
+@njit
+def polygon_signed_distance(px: float, py: float, xy: np.ndarray, i0: int, i1: int) -> float:
+    """Distance [m] from p to the boundary of polygon ``xy[i0:i1]``; negative inside (even-odd rule)."""
+    d = math.inf
+    inside = False
+    k = i1 - 1
+    for j in range(i0, i1):
+        x0 = xy[k, 0]
+        y0 = xy[k, 1]
+        x1 = xy[j, 0]
+        y1 = xy[j, 1]
+        d = min(d, point_segment_distance(px, py, x0, y0, x1, y1))
+        if (y0 > py) != (y1 > py):
+            if px < x0 + (py - y0) * (x1 - x0) / (y1 - y0):
+                inside = not inside
+        k = j
+    return -d if inside else d
+
+
+@njit
+def _candidate_clearance(px: np.ndarray, py: np.ndarray, i: int, ts: float, circles: np.ndarray,
+                         targets: np.ndarray, poly_xy: np.ndarray, poly_start: np.ndarray,
+                         poly_bound: np.ndarray, own_radius: float, cap: float) -> float:
+    m1 = px.shape[1]
+    horizon = ts * (m1 - 1)
+    xmin = px[i, 0]
+    xmax = xmin
+    ymin = py[i, 0]
+    ymax = ymin
+    for j in range(1, m1):
+        xmin = min(xmin, px[i, j])
+        xmax = max(xmax, px[i, j])
+        ymin = min(ymin, py[i, j])
+        ymax = max(ymax, py[i, j])
+    cx = 0.5 * (xmin + xmax)
+    cy = 0.5 * (ymin + ymax)
+    rho = 0.5 * math.sqrt((xmax - xmin) ** 2 + (ymax - ymin) ** 2)
+    best = cap
+    for k in range(circles.shape[0]):
+        ox = circles[k, 0]
+        oy = circles[k, 1]
+        rr = circles[k, 2]
+        if math.sqrt((ox - cx) ** 2 + (oy - cy) ** 2) - rho - rr >= best:
+            continue
+        if m1 == 1:
+            best = min(best, math.sqrt((ox - px[i, 0]) ** 2 + (oy - py[i, 0]) ** 2) - rr)
+        for j in range(m1 - 1):
+            d = point_segment_distance(ox, oy, px[i, j], py[i, j], px[i, j + 1], py[i, j + 1]) - rr
+            if d < best:
+                best = d
+    for k in range(targets.shape[0]):
+        ox = targets[k, 0]
+        oy = targets[k, 1]
+        vx = targets[k, 2]
+        vy = targets[k, 3]
+        rr = targets[k, 4]
+        if point_segment_distance(cx, cy, ox, oy, ox + vx * horizon, oy + vy * horizon) - rho - rr >= best:
+            continue
+        rx0 = px[i, 0] - ox
+        ry0 = py[i, 0] - oy
+        if m1 == 1:
+            best = min(best, math.sqrt(rx0 * rx0 + ry0 * ry0) - rr)
+        for j in range(m1 - 1):
+            t1 = ts * (j + 1)
+            rx1 = px[i, j + 1] - (ox + vx * t1)
+            ry1 = py[i, j + 1] - (oy + vy * t1)
+            d = point_segment_distance(0.0, 0.0, rx0, ry0, rx1, ry1) - rr
+            if d < best:
+                best = d
+            rx0 = rx1
+            ry0 = ry1
+    for q in range(poly_bound.shape[0]):
+        if math.sqrt((poly_bound[q, 0] - cx) ** 2 + (poly_bound[q, 1] - cy) ** 2) - rho - poly_bound[q, 2] \
+                - own_radius >= best:
+            continue
+        i0 = poly_start[q]
+        i1 = poly_start[q + 1]
+        for j in range(m1):
+            d = polygon_signed_distance(px[i, j], py[i, j], poly_xy, i0, i1)
+            if d < 0.0:
+                best = min(best, d - own_radius)
+        for j in range(m1 - 1):
+            ax = px[i, j]
+            ay = py[i, j]
+            bx = px[i, j + 1]
+            by = py[i, j + 1]
+            e0 = i1 - 1
+            for e in range(i0, i1):
+                d = segment_segment_distance(ax, ay, bx, by, poly_xy[e0, 0], poly_xy[e0, 1],
+                                             poly_xy[e, 0], poly_xy[e, 1]) - own_radius
+                if d < best:
+                    best = d
+                e0 = e
+    return best
+
+
+@njit
+def path_clearances(px: np.ndarray, py: np.ndarray, ts: float, circles: np.ndarray, targets: np.ndarray,
+                    poly_xy: np.ndarray, poly_start: np.ndarray, poly_bound: np.ndarray,
+                    own_radius: float, cap: float, out: np.ndarray) -> None:
+    """
+    Minimum clearance [m] of each predicted path over the prediction, capped at ``cap``.
+
+    Parameters
+    ----------
+    px, py : ndarray, shape (c, m + 1)
+        North and east positions of c candidates at times ``j * ts`` after the decision [m].
+    ts : float
+        Sample interval [s].
+    circles : ndarray, shape (nc, 3)
+        Static circles [x, y, R_obst + R_USV] (eq. 25) [m].
+    targets : ndarray, shape (nt, 5)
+        Targets at the decision time [x, y, v_north, v_east, R_target + R_USV] (SI).
+    poly_xy, poly_start, poly_bound : ndarray
+        Polygons as packed by :func:`usv_fcsmpc.obstacles.pack_obstacles`.
+    own_radius : float
+        R_USV [m], subtracted from polygon distances.
+    cap : float
+        Upper bound of the result (the distance range d_r) [m].
+    out : ndarray, shape (c,)
+        Receives min(cap, minimum clearance); negative values mean a predicted collision.
+    """
+    for i in range(px.shape[0]):
+        out[i] = _candidate_clearance(px, py, i, ts, circles, targets, poly_xy, poly_start, poly_bound,
+                                      own_radius, cap)
