@@ -1,0 +1,141 @@
+"""
+``usv-cas run`` and ``usv-cas scenarios``: the in-process closed loop from the command line.
+
+``usv-cas run SCENARIO --out DIR [--check] [--no-bag]`` loads a scenario (a path or a bundled name), runs
+it, and writes trajectory.csv, metrics.json, run.mcap and report.png to DIR (DESIGN.md, "Run outputs").
+Exit status: 0, or 1 with ``--check`` on a collision or a missed goal, 2 on bad input (a one-line error
+naming the file and key).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from .errors import ScenarioError
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``run`` and ``scenarios`` sub-commands to the ``usv-cas`` parser."""
+    run = subparsers.add_parser(
+        "run", help="run a scenario in-process (no ROS) and write its outputs",
+        description="Run a usv-scenario/1 file (or a bundled scenario) through the in-process closed loop "
+                    "and write trajectory.csv, metrics.json, run.mcap and report.png.")
+    run.add_argument("scenario", metavar="SCENARIO", help="scenario file or bundled name (see `scenarios`)")
+    run.add_argument("--out", "-o", required=True, type=Path, metavar="DIR", help="output directory")
+    run.add_argument("--check", action="store_true",
+                     help="exit 1 on a collision or when the own ship misses its goal")
+    run.add_argument("--no-bag", action="store_true", help="do not write run.mcap")
+    run.add_argument("--no-report", action="store_true", help="do not draw report.png")
+    run.add_argument("--quiet", "-q", action="store_true", help="no progress line")
+    run.set_defaults(func=run_command)
+    scn = subparsers.add_parser("scenarios", help="list the bundled scenarios",
+                                description="List the bundled scenarios (names usable with `run`).")
+    scn.set_defaults(func=scenarios_command)
+
+
+def scenarios_command(args: argparse.Namespace) -> int:
+    """Print every bundled scenario: name, and the first line of its description."""
+    from .scenario import bundled_scenarios, load_scenario
+
+    for name, path in bundled_scenarios().items():
+        try:
+            desc = load_scenario(path).description.split(". ")[0]
+        except ScenarioError as exc:
+            desc = f"(invalid: {exc})"
+        print(f"{name:28s} {desc}")
+    return 0
+
+
+def run_command(args: argparse.Namespace) -> int:
+    """Run one scenario and write its outputs; the exit status of ``usv-cas run``."""
+    from .scenario import load_scenario
+
+    try:
+        scenario = load_scenario(args.scenario)
+    except ScenarioError as exc:
+        print(f"usv-cas run: {exc}", file=sys.stderr)
+        return 2
+    out: Path = args.out
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        print(f"usv-cas run: {out}: cannot create the output directory: {exc.strerror or exc}",
+              file=sys.stderr)
+        return 2
+    result = execute(scenario, out, bag=not args.no_bag, report=not args.no_report,
+                     progress=None if args.quiet else sys.stderr)
+    metrics = result["metrics"]
+    from .outputs import check_passed
+
+    passed, problems = check_passed(metrics)
+    table = metrics["table"]
+    clear = metrics["min_clearance_m"]
+    goal = f"reached at {metrics['time_to_goal_s']:.1f} s" if metrics["reached_goal"] else "NOT reached"
+    print(f"{scenario.name}: collision {'YES' if metrics['collision'] else 'no'}, goal {goal}, "
+          f"min clearance static {clear['static']} m / vessels {clear['vessels']} m")
+    for key, label in (("speed_mps", "speed [m/s]"), ("thruster_speed_rpm", "thruster speed [r/min]"),
+                       ("propulsion_angle_deg", "propulsion angle [deg]"),
+                       ("computation_time_s", "computation time [s]"), ("distance_m", "distance [m]")):
+        row = table[key]
+        print(f"  {label:24s} max {row['max']}  min {row['min']}  average {row['average']}")
+    for enc in metrics.get("encounters", []):
+        print(f"  encounter {_encounter_line(enc)}")
+    run = metrics["run"]
+    print(f"ran {run['sim_time_s']} s of simulated time in {run['wall_time_s']} s: {run['speed_ratio']}x "
+          f"real time (outputs written in {result['output_time_s']:.2f} s) -> {out}")
+    if args.check and not passed:
+        print(f"usv-cas run --check: FAILED: {'; '.join(problems)}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _encounter_line(enc: dict[str, Any]) -> str:
+    keys = ("target_id", "vessel", "id")
+    who = next((enc[k] for k in keys if k in enc), "?")
+    parts = [str(who)]
+    for k in ("situation", "role", "cpa_distance_m", "cpa_time_s", "verdict", "passed"):
+        if k in enc:
+            parts.append(f"{k} {enc[k]}")
+    return ", ".join(parts)
+
+
+def execute(scenario: Any, out: Path, *, bag: bool = True, report: bool = True,
+            progress: Any = None) -> dict[str, Any]:
+    """
+    Run ``scenario`` and write its outputs to ``out`` (which must exist).
+
+    Returns
+    -------
+    dict
+        ``log`` (the RunLog), ``metrics`` (the metrics.json document), ``output_time_s``.
+    """
+    from .loop import run_scenario
+    from .outputs import compute_metrics, write_metrics, write_trajectory
+
+    log = run_scenario(scenario, progress=progress)
+    t0 = time.perf_counter()
+    csv = write_trajectory(log, out / "trajectory.csv")
+    encounters = evaluate_encounters(csv, scenario.own.id)
+    metrics = compute_metrics(log, encounters)
+    write_metrics(metrics, out / "metrics.json")
+    if bag:
+        from .recording import write_bag
+
+        write_bag(log, out)
+    if report:
+        from .report import write_report
+
+        write_report(log, metrics, out / "report.png")
+    return {"log": log, "metrics": metrics, "output_time_s": time.perf_counter() - t0}
+
+
+def evaluate_encounters(trajectory_csv: Path, own_id: str) -> list[dict[str, Any]]:
+    """The usv_colregs evaluator's verdicts per vessel (``[]`` when the evaluator is not installed)."""
+    try:
+        from usv_colregs.evaluator import evaluate_trajectory
+    except ImportError:
+        return []
+    return [v.to_dict() for v in evaluate_trajectory(trajectory_csv, own_id=own_id)]

@@ -1,0 +1,23 @@
+"""
+Exceptions of usv_sim.
+"""
+from __future__ import annotations
+
+
+class UsvSimError(Exception):
+    """Base class of every usv_sim error."""
+
+
+class ScenarioError(UsvSimError, ValueError):
+    """
+    A scenario file cannot be used: unreadable, malformed, a bad key or value, or an impossible start.
+
+    The message names the file and the key, and says what was expected.
+    """
+
+    def __init__(self, source: str, key: str | None, message: str):
+        self.source = source
+        self.key = key
+        self.detail = message
+        where = f"{source}: {key}" if key else source
+        super().__init__(f"{where}: {message}")

@@ -1,0 +1,135 @@
+"""
+``run.mcap``: the in-process loop's run as a rosbag2 MCAP bag with every DESIGN.md topic it has.
+
+Written after the loop from the :class:`~usv_sim.loop.RunLog` (so writing never slows the loop), with
+message stamps and bag times in simulated time (as a ``use_sim_time`` graph would record them):
+
+* ``/clock`` every 0.1 s;
+* per pod-driven vessel (own ship ``/usv``, cooperative vessels ``/<id>``): ``state`` and ``odom`` every
+  0.1 s; ``ais/reports`` whenever reports of other vessels arrive; ``obstacles`` and ``goal`` once at
+  t = 0 (latched); ``targets``, ``encounters``, ``pod_cmd``, ``cas/status`` and ``cas/predicted_path``
+  at every control instant.
+
+The output directory itself becomes the bag: ``DIR/metadata.yaml`` lists ``run.mcap`` (so
+``ros2 bag info DIR`` works), and ``run.mcap`` alone is also a complete MCAP file.
+"""
+from __future__ import annotations
+
+import shutil
+import tempfile
+from pathlib import Path
+
+from usv_colregs.msgfields import encounter_array_fields
+from usv_fcsmpc.msgfields import path_fields
+from usv_model.msgfields import own_ship_state_fields, pod_command_fields
+from usv_perception.msgfields import report_array_fields, track_array_fields
+
+from .loop import RunLog
+from .msgfields import (
+    cas_status_fields,
+    clock_fields,
+    goal_fields,
+    obstacle_array_fields,
+    odometry_fields,
+)
+
+BAG_FILE = "run.mcap"
+_NS = 1_000_000_000
+
+#: (suffix, message type, QoS kind of usv_bringup.bags) of every per-vessel topic.
+VESSEL_TOPICS = (
+    ("state", "usv_msgs/msg/OwnShipState", "reliable1"),
+    ("odom", "nav_msgs/msg/Odometry", "default"),
+    ("ais/reports", "usv_msgs/msg/TargetTrackArray", "reliable"),
+    ("targets", "usv_msgs/msg/TargetTrackArray", "reliable"),
+    ("obstacles", "usv_msgs/msg/ObstacleArray", "latched"),
+    ("goal", "geometry_msgs/msg/PointStamped", "latched"),
+    ("encounters", "usv_msgs/msg/EncounterArray", "reliable"),
+    ("pod_cmd", "usv_msgs/msg/PodCommand", "reliable1"),
+    ("cas/status", "usv_msgs/msg/CasStatus", "default"),
+    ("cas/predicted_path", "nav_msgs/msg/Path", "default"),
+)
+
+
+def _ns(t: float) -> int:
+    return round(t * _NS)
+
+
+def bag_topics(log: RunLog) -> dict[str, str]:
+    """``{topic: message type}`` that :func:`write_bag` writes for ``log``."""
+    topics = {"/clock": "rosgraph_msgs/msg/Clock"}
+    for vid, vessel in log.vessels.items():
+        if not vessel.has_pod:
+            continue
+        ns = log.scenario.own.namespace if vid == log.scenario.own.id else "/" + vid.lower()
+        for suffix, msgtype, _qos in VESSEL_TOPICS:
+            topics[f"{ns}/{suffix}"] = msgtype
+    return topics
+
+
+def write_bag(log: RunLog, out_dir: str | Path) -> Path:
+    """
+    Write ``out_dir/run.mcap`` and ``out_dir/metadata.yaml``; return the path of ``run.mcap``.
+
+    An existing bag in ``out_dir`` is replaced.
+    """
+    from usv_bringup.bags import BagWriter
+
+    out_dir = Path(out_dir)
+    specs = {v.id: v for v in log.scenario.all_vessels}
+    tmp_root = Path(tempfile.mkdtemp(prefix=".bag-", dir=out_dir))
+    try:
+        bag_dir = tmp_root / "run"
+        with BagWriter(bag_dir) as bag:
+            bag.add_topic("/clock", "rosgraph_msgs/msg/Clock", qos="clock")
+            pods = [vid for vid, v in log.vessels.items() if v.has_pod]
+            ns_of = {vid: specs[vid].namespace for vid in pods}
+            for vid in pods:
+                for suffix, msgtype, qos in VESSEL_TOPICS:
+                    bag.add_topic(f"{ns_of[vid]}/{suffix}", msgtype, qos=qos)
+            for vid in pods:
+                ns = ns_of[vid]
+                bag.write_fields(f"{ns}/obstacles", 0, obstacle_array_fields(log.scenario.obstacles, 0.0))
+                goal = specs[vid].goal
+                if goal is not None:
+                    bag.write_fields(f"{ns}/goal", 0, goal_fields(goal, 0.0))
+            reports_at = dict(log.reports)
+            decisions_at: dict[int, list] = {}
+            for steps in log.decisions.values():
+                for step in steps:
+                    decisions_at.setdefault(round(step.t * 10), []).append(step)
+            for k, t in enumerate(log.t):
+                t = float(t)
+                t_ns = _ns(t)
+                bag.write_fields("/clock", t_ns, clock_fields(t))
+                for vid in pods:
+                    ns = ns_of[vid]
+                    vessel = log.vessels[vid]
+                    state = vessel.states[k]
+                    bag.write_fields(f"{ns}/state", t_ns,
+                                     own_ship_state_fields(state, t, vid, vessel.radius_m))
+                    bag.write_fields(f"{ns}/odom", t_ns,
+                                     odometry_fields(state, t, f"{ns.strip('/')}/base_link"))
+                    others = [r for r in reports_at.get(k, []) if r.id != vid]
+                    if others:
+                        bag.write_fields(f"{ns}/ais/reports", t_ns, report_array_fields(others, t))
+                for step in decisions_at.get(k, []):
+                    ns = ns_of[step.vessel_id]
+                    d = step.decision
+                    bag.write_fields(f"{ns}/targets", t_ns, track_array_fields(step.tracks, t))
+                    bag.write_fields(f"{ns}/encounters", t_ns, encounter_array_fields(step.encounters, t))
+                    bag.write_fields(f"{ns}/pod_cmd", t_ns,
+                                     pod_command_fields(t, t, d.delta_cmd, d.n_cmd, int(d.mode) != 0))
+                    bag.write_fields(f"{ns}/cas/status", t_ns, cas_status_fields(d, t, t))
+                    step_s = float(log.agents[step.vessel_id].config.mpc.integration_step_s) \
+                        if step.vessel_id in log.agents else 0.1
+                    bag.write_fields(f"{ns}/cas/predicted_path", t_ns,
+                                     path_fields(d.predicted_path, t, step_s))
+        bag_file = out_dir / BAG_FILE
+        if bag_file.exists():
+            bag_file.unlink()
+        shutil.move(str(bag_dir / "run.mcap"), bag_file)
+        shutil.move(str(bag_dir / "metadata.yaml"), out_dir / "metadata.yaml")
+    finally:
+        shutil.rmtree(tmp_root, ignore_errors=True)
+    return bag_file
