@@ -15,7 +15,9 @@ frame (a forward, b to starboard) the target's relative track crosses the own sh
 at a = (p x w) / w_b, w_b = w . (-sin psi_O, cos psi_O) the athwartships relative velocity. DCPA > 0
 when that crossing is ahead of the own ship (a > 0): in earth terms, the target crosses the own ship's
 track ahead of her. DCPA < 0 when it is astern. A relative track parallel to the own fore-and-aft line
-(w_b = 0: a pure head-on or overtaking geometry passing abeam) never crosses it; DCPA is then >= 0.
+(|w_b| <= ``PARALLEL_TOL`` |w|: a pure head-on or overtaking geometry passing abeam) never crosses it;
+DCPA is then >= 0. The sign jumps where w_b changes sign (a passing abeam turns into a crossing far
+ahead or far astern); |DCPA| is continuous.
 
 Zero relative velocity (|w| <= ``ZERO_RELATIVE_SPEED_MPS``, e.g. parallel tracks at equal speed): the
 range never changes, so there is no CPA in the future: DCPA = current range (>= 0), TCPA = 0.0 and
@@ -33,6 +35,9 @@ from .validation import state_arrays, validate_arrays
 
 #: Below this relative speed [m/s] the relative velocity counts as zero (range constant to 1e-9 m/s).
 ZERO_RELATIVE_SPEED_MPS = 1e-9
+#: A relative track within this angle [rad] of the own fore-and-aft line counts as parallel to it
+#: (DCPA sign +); absorbs the rounding of cos/sin of the courses in head-on and overtaking geometries.
+PARALLEL_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -73,7 +78,9 @@ def _cpa_core(px, py, own_course, wx, wy):
     tcpa = np.where(moving, -(px * wx + py * wy) / safe_w2, 0.0)
     # athwartships relative velocity, positive to starboard of the own ship
     w_b = -wx * np.sin(own_course) + wy * np.cos(own_course)
-    sign = np.where(cross * w_b < 0.0, -1.0, 1.0)
+    # |w_b| within PARALLEL_TOL of |w|: a parallel relative track (passes abeam), counted >= 0
+    parallel = np.abs(w_b) <= PARALLEL_TOL * wn
+    sign = np.where((cross * w_b < 0.0) & ~parallel, -1.0, 1.0)
     dcpa = np.where(moving, sign * np.abs(cross) / safe_wn, rng)
     return dcpa, tcpa, rng, wn
 

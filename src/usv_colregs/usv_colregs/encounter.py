@@ -211,9 +211,9 @@ def _classify_core(ox, oy, oc, os_, tx, ty, tc, ts, cfg: ColregsConfig) -> Encou
     wy = ts * sin_t - os_ * sin_o
     dcpa, tcpa, rng, _ = _cpa_core(px, py, oc, wx, wy)
 
-    theta = np.arctan2(py, px)  # true bearing of T from O
-    beta = _wrap(theta - oc)
-    beta_t = _wrap(theta + math.pi - tc)
+    # beta_T from -p (not theta + pi) so that swapping O and T gives bit-identical angles
+    beta = _wrap(np.arctan2(py, px) - oc)
+    beta_t = _wrap(np.arctan2(-py, -px) - tc)
     rel = _wrap(tc - oc)
 
     eps = ANGLE_EPS_RAD
@@ -221,7 +221,8 @@ def _classify_core(ox, oy, oc, os_, tx, ty, tc, ts, cfg: ColregsConfig) -> Encou
     a3 = cfg.astern_sector_start_rad
     head_o = np.abs(_signed(beta)) <= hs
     head_t = np.abs(_signed(beta_t)) <= hs
-    reciprocal = np.abs(_signed(rel - math.pi)) <= cfg.head_on_course_tol_rad + eps
+    # cos is even, so the reciprocal test is exactly swap symmetric
+    reciprocal = np.cos(tc - oc) <= -math.cos(cfg.head_on_course_tol_rad + eps)
     astern_o = (beta >= a3 - eps) & (beta <= _TWO_PI - a3 + eps)      # T abaft O's beam
     astern_t = (beta_t >= a3 - eps) & (beta_t <= _TWO_PI - a3 + eps)  # O abaft T's beam
 
