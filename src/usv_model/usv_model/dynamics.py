@@ -109,11 +109,72 @@ def ramp(start: float, target: float, rate: float, tau: float) -> float:
     return target
 
 
+@njit(inline="always")
+def pod_forces(delta: float, n: float, p: np.ndarray) -> tuple[float, float, float]:
+    """
+    The pod's vector thrust, eq. (7), with T = k_T n^2 and the angle saturated at +-delta_max.
+
+    Returns
+    -------
+    (tau_u, tau_v, tau_r) : tuple of float
+        Surge and sway force [N] and yaw moment [N m] for propulsion angle ``delta`` [rad] and thruster
+        speed ``n`` [r/s].
+    """
+    dmax = p[P_DMAX]
+    if delta > dmax:
+        delta = dmax
+    elif delta < -dmax:
+        delta = -dmax
+    thrust = p[P_KT] * n * n
+    tau_v = thrust * math.sin(delta)
+    return thrust * math.cos(delta), tau_v, tau_v * 0.5 * p[P_L]
+
+
+@njit(inline="always")
+def hull_rates(psi: float, u: float, v: float, r: float, tau_u: float, tau_v: float, tau_r: float, t: float,
+               p: np.ndarray, disturbance: int) -> tuple[float, float, float, float, float, float]:
+    """
+    Kinematics eq. (3) and kinetics eq. (6) (eq. 27 with the ``PAPER`` disturbance) of the hull.
+
+    Returns (x', y', psi', u', v', r') for heading ``psi`` [rad], body velocities ``u, v`` [m/s],
+    ``r`` [rad/s] and control forces ``tau_*`` [N, N m] at time ``t`` [s].
+    """
+    m11 = p[P_M11]
+    m22 = p[P_M22]
+    m33 = p[P_M33]
+    f_u = (m22 / m11) * v * r - (p[P_D11] / m11) * u
+    f_v = -(m11 / m22) * u * r - (p[P_D22] / m22) * v
+    f_r = ((m11 - m22) / m33) * u * v - (p[P_D33] / m33) * r
+    if disturbance == 1:
+        b_u, b_v, b_r = paper_disturbance_forces(t)
+        keep = 1.0 - UNCERTAINTY_FRACTION
+        f_u *= keep
+        f_v *= keep
+        f_r *= keep
+        tau_u += b_u
+        tau_v += b_v
+        tau_r += b_r
+    cpsi = math.cos(psi)
+    spsi = math.sin(psi)
+    return (u * cpsi - v * spsi, u * spsi + v * cpsi, r,
+            f_u + tau_u / m11, f_v + tau_v / m22, f_r + tau_r / m33)
+
+
+@njit(inline="always")
+def gear_rates(delta: float, delta_dot: float, delta_r: float, p: np.ndarray) -> tuple[float, float]:
+    """Steering gear eq. (8) as a first-order system: returns (delta', delta_dot')."""
+    wn = p[P_WN]
+    return delta_dot, p[P_K] * wn * wn * delta_r - 2.0 * p[P_ZETA] * wn * delta_dot - wn * wn * delta
+
+
 @njit
 def derivatives(s: np.ndarray, delta_r: float, n: float, t: float, p: np.ndarray, disturbance: int,
                 out: np.ndarray) -> None:
     """
     Write ds/dt of the first ``ODE_SIZE`` state entries into ``out`` (eq. 3, 6, 7, 8, 27).
+
+    Composed of :func:`pod_forces`, :func:`hull_rates` and :func:`gear_rates`, the one copy of the
+    equations.
 
     Parameters
     ----------
@@ -132,46 +193,15 @@ def derivatives(s: np.ndarray, delta_r: float, n: float, t: float, p: np.ndarray
     out : ndarray, shape (>= 8,)
         Receives the derivatives.
     """
-    m11 = p[P_M11]
-    m22 = p[P_M22]
-    m33 = p[P_M33]
-    psi = s[PSI]
-    u = s[U]
-    v = s[V]
-    r = s[R]
-    delta = s[DELTA]
-    dmax = p[P_DMAX]
-    if delta > dmax:
-        delta = dmax
-    elif delta < -dmax:
-        delta = -dmax
-    thrust = p[P_KT] * n * n
-    tau_u = thrust * math.cos(delta)
-    tau_v = thrust * math.sin(delta)
-    tau_r = tau_v * 0.5 * p[P_L]
-    f_u = (m22 / m11) * v * r - (p[P_D11] / m11) * u
-    f_v = -(m11 / m22) * u * r - (p[P_D22] / m22) * v
-    f_r = ((m11 - m22) / m33) * u * v - (p[P_D33] / m33) * r
-    if disturbance == 1:
-        b_u, b_v, b_r = paper_disturbance_forces(t)
-        keep = 1.0 - UNCERTAINTY_FRACTION
-        f_u *= keep
-        f_v *= keep
-        f_r *= keep
-        tau_u += b_u
-        tau_v += b_v
-        tau_r += b_r
-    cpsi = math.cos(psi)
-    spsi = math.sin(psi)
-    out[X] = u * cpsi - v * spsi
-    out[Y] = u * spsi + v * cpsi
-    out[PSI] = r
-    out[U] = f_u + tau_u / m11
-    out[V] = f_v + tau_v / m22
-    out[R] = f_r + tau_r / m33
-    wn = p[P_WN]
-    out[DELTA] = s[DELTA_DOT]
-    out[DELTA_DOT] = p[P_K] * wn * wn * delta_r - 2.0 * p[P_ZETA] * wn * s[DELTA_DOT] - wn * wn * s[DELTA]
+    tau_u, tau_v, tau_r = pod_forces(s[DELTA], n, p)
+    dx, dy, dpsi, du, dv, dr = hull_rates(s[PSI], s[U], s[V], s[R], tau_u, tau_v, tau_r, t, p, disturbance)
+    out[X] = dx
+    out[Y] = dy
+    out[PSI] = dpsi
+    out[U] = du
+    out[V] = dv
+    out[R] = dr
+    out[DELTA], out[DELTA_DOT] = gear_rates(s[DELTA], s[DELTA_DOT], delta_r, p)
 
 
 @njit
@@ -263,6 +293,150 @@ def simulate_held_batch(s0: np.ndarray, delta_cmd: np.ndarray, n_cmd: np.ndarray
         for k in range(steps):
             rk4_step(s, delta_cmd[i], n_cmd[i], t0 + k * h, h, p, disturbance, work)
             out[i, k + 1, :] = s
+
+
+@njit
+def predict_held_samples(s0: np.ndarray, delta_cmd: np.ndarray, n_cmd: np.ndarray, t0: float, h: float,
+                         steps: int, stride: int, p: np.ndarray, disturbance: int, pos: np.ndarray,
+                         end: np.ndarray) -> None:
+    """
+    The FCS-MPC prediction, fast: like :func:`simulate_held_batch`, the same RK4 of the same equations,
+    but keeping only positions every ``stride`` steps and the end state.
+
+    With a held command the steering gear and the thruster ramps do not depend on the hull, so their RK4
+    stage values (gear stages of :func:`gear_rates`, thrust angle and speed ramps) are computed once per
+    distinct ``delta_cmd`` and per distinct ``n_cmd`` (11 and 9 for the paper's 99 candidates) and only
+    the hull (:func:`hull_rates`) is integrated per candidate. The arithmetic is that of
+    :func:`rk4_step`, so the result equals :func:`simulate_held_batch` to rounding.
+
+    Parameters
+    ----------
+    s0 : ndarray, shape (10,)
+        Initial full state.
+    delta_cmd, n_cmd : ndarray, shape (c,)
+        Held commands [rad], [r/s] (clipped to the model's limits, eq. 15).
+    t0, h : float
+        Initial time and step [s].
+    steps, stride : int
+        Number of steps; positions are kept every ``stride`` steps (``steps`` must be a multiple).
+    pos : ndarray, shape (c, steps // stride + 1, 2)
+        Receives (x, y) at ``t0 + j stride h``.
+    end : ndarray, shape (c, 10)
+        Receives the full state at ``t0 + steps h``.
+    """
+    c = delta_cmd.shape[0]
+    dmax = p[P_DMAX]
+    nmax = p[P_NMAX]
+    half = 0.5 * h
+    sixth = h / 6.0
+    dcl = np.empty(c)
+    ncl = np.empty(c)
+    for i in range(c):
+        dcl[i] = min(max(delta_cmd[i], -dmax), dmax)
+        ncl[i] = min(max(n_cmd[i], 0.0), nmax)
+    ud = np.unique(dcl)
+    un = np.unique(ncl)
+    di = np.searchsorted(ud, dcl)
+    ni = np.searchsorted(un, ncl)
+    # gear: cos/sin of the (saturated) stage angles, and the end state, per distinct delta command
+    gcos = np.empty((ud.shape[0], steps, 4))
+    gsin = np.empty((ud.shape[0], steps, 4))
+    gend = np.empty((ud.shape[0], 3))
+    stage = np.empty(4)
+    for j in range(ud.shape[0]):
+        de = s0[DELTA]
+        dd = s0[DELTA_DOT]
+        dr0 = s0[DELTA_R]
+        for k in range(steps):
+            dr_mid = ramp(dr0, ud[j], p[P_DRATE], half)
+            dr_end = ramp(dr0, ud[j], p[P_DRATE], h)
+            a1, b1 = gear_rates(de, dd, dr0, p)
+            stage[0] = de
+            stage[1] = de + half * a1
+            a2, b2 = gear_rates(stage[1], dd + half * b1, dr_mid, p)
+            stage[2] = de + half * a2
+            a3, b3 = gear_rates(stage[2], dd + half * b2, dr_mid, p)
+            stage[3] = de + h * a3
+            a4, b4 = gear_rates(stage[3], dd + h * b3, dr_end, p)
+            for q in range(4):
+                a = min(max(stage[q], -dmax), dmax)
+                gcos[j, k, q] = math.cos(a)
+                gsin[j, k, q] = math.sin(a)
+            de += sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+            dd += sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
+            if de > dmax:
+                de = dmax
+                if dd > 0.0:
+                    dd = 0.0
+            elif de < -dmax:
+                de = -dmax
+                if dd < 0.0:
+                    dd = 0.0
+            dr0 = dr_end
+        gend[j, 0] = de
+        gend[j, 1] = dd
+        gend[j, 2] = dr0
+    # thruster: T = k_T n^2 at the step start, middle and end, per distinct n command
+    thrust = np.empty((un.shape[0], steps, 3))
+    nend = np.empty(un.shape[0])
+    for j in range(un.shape[0]):
+        n0 = s0[N]
+        for k in range(steps):
+            n_mid = ramp(n0, un[j], p[P_NRATE], half)
+            n_end = ramp(n0, un[j], p[P_NRATE], h)
+            thrust[j, k, 0] = p[P_KT] * n0 * n0
+            thrust[j, k, 1] = p[P_KT] * n_mid * n_mid
+            thrust[j, k, 2] = p[P_KT] * n_end * n_end
+            n0 = n_end
+        nend[j] = n0
+    lever = 0.5 * p[P_L]
+    for i in range(c):
+        a = di[i]
+        b = ni[i]
+        x = s0[X]
+        y = s0[Y]
+        psi = s0[PSI]
+        u = s0[U]
+        v = s0[V]
+        r = s0[R]
+        pos[i, 0, 0] = x
+        pos[i, 0, 1] = y
+        for k in range(steps):
+            t = t0 + k * h
+            thr = thrust[b, k, 0]
+            tv = thr * gsin[a, k, 0]
+            k1 = hull_rates(psi, u, v, r, thr * gcos[a, k, 0], tv, tv * lever, t, p, disturbance)
+            thr = thrust[b, k, 1]
+            tv = thr * gsin[a, k, 1]
+            k2 = hull_rates(psi + half * k1[2], u + half * k1[3], v + half * k1[4], r + half * k1[5],
+                            thr * gcos[a, k, 1], tv, tv * lever, t + half, p, disturbance)
+            tv = thr * gsin[a, k, 2]
+            k3 = hull_rates(psi + half * k2[2], u + half * k2[3], v + half * k2[4], r + half * k2[5],
+                            thr * gcos[a, k, 2], tv, tv * lever, t + half, p, disturbance)
+            thr = thrust[b, k, 2]
+            tv = thr * gsin[a, k, 3]
+            k4 = hull_rates(psi + h * k3[2], u + h * k3[3], v + h * k3[4], r + h * k3[5],
+                            thr * gcos[a, k, 3], tv, tv * lever, t + h, p, disturbance)
+            x += sixth * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
+            y += sixth * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
+            psi += sixth * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2])
+            u += sixth * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3])
+            v += sixth * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4])
+            r += sixth * (k1[5] + 2.0 * k2[5] + 2.0 * k3[5] + k4[5])
+            if (k + 1) % stride == 0:
+                jj = (k + 1) // stride
+                pos[i, jj, 0] = x
+                pos[i, jj, 1] = y
+        end[i, X] = x
+        end[i, Y] = y
+        end[i, PSI] = psi
+        end[i, U] = u
+        end[i, V] = v
+        end[i, R] = r
+        end[i, DELTA] = gend[a, 0]
+        end[i, DELTA_DOT] = gend[a, 1]
+        end[i, DELTA_R] = gend[a, 2]
+        end[i, N] = nend[b]
 
 
 def initial_state(x: float = 0.0, y: float = 0.0, psi: float = 0.0, u: float = 0.0, v: float = 0.0,
