@@ -288,3 +288,18 @@ def test_config_rejects_bad_values():
     with pytest.raises(ColregsInputError, match="unknown ColregsConfig key"):
         ColregsConfig.from_mapping({"dcpa_max": 1.0}, "scenario.yaml")
     assert ColregsConfig.from_mapping({"dcpa_max_m": 200}).dcpa_max_m == 200.0
+
+
+def test_tracker_array_form_equals_object_form():
+    own = VesselState(0.0, 0.0, 0.0, 10.0, id="OV")
+    targets = [collision(45, 20)[1], relative(0, 400, 180)[1], relative(0, 900, 180)[1]]
+    targets = [VesselState(t.x, t.y, t.course, t.speed, t.radius, f"T{i}") for i, t in enumerate(targets)]
+    a, b = EncounterTracker(), EncounterTracker()
+    objs = a.assess(own, targets, 0.0)
+    arr = b.assess_arrays(own, [t.id for t in targets], [t.x for t in targets], [t.y for t in targets],
+                          [t.course for t in targets], [t.speed for t in targets], 0.0)
+    assert [e.target_id for e in objs] == ["T0", "T1"]
+    assert arr.in_detection_area.tolist() == [True, True, False]
+    assert [int(s) for s in arr.situation[:2]] == [int(e.situation) for e in objs] == [int(RCS), int(HO)]
+    with pytest.raises(ColregsInputError, match="expected shape"):
+        b.assess_arrays(own, ["x"], [1.0, 2.0], [1.0, 2.0], [0.0, 0.0], [1.0, 1.0], 1.0)

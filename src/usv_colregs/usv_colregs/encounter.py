@@ -55,6 +55,7 @@ risk clears the memory is dropped and the next onset is classified afresh.
 """
 from __future__ import annotations
 
+import dataclasses
 import enum
 import math
 from collections.abc import Sequence
@@ -75,6 +76,8 @@ _TWO_PI = 2.0 * math.pi
 _SF, _HO, _OT, _LCS, _RCS = (int(s) for s in (Situation.SF, Situation.HO, Situation.OT, Situation.LCS,
                                               Situation.RCS))
 _NONE, _GIVE_WAY, _STAND_ON = int(Role.NONE), int(Role.GIVE_WAY), int(Role.STAND_ON)
+_SITUATIONS = {int(s): s for s in Situation}
+_ROLES = {int(r): r for r in Role}
 
 
 class Action(enum.IntEnum):
@@ -298,14 +301,14 @@ class EncounterTracker:
     Stateful assessment with hysteresis: the situation and role of a risky target are frozen at the
     risk onset and kept until eq. (13) no longer holds (then forgotten).
 
-    Targets outside the detection area are not assessed (left out of the result) and forgotten, as are
-    targets absent from a call. A call with ``t`` earlier than the previous one (a restarted run or a
-    time jump back) clears the memory first.
+    Targets outside the detection area are not assessed (left out of :meth:`assess`'s result) and
+    forgotten, as are targets absent from a call. A call with ``t`` earlier than the previous one (a
+    restarted run or a time jump back) clears the memory first.
     """
 
     def __init__(self, config: ColregsConfig | None = None) -> None:
         self.config = config or ColregsConfig()
-        self._memory: dict[str, tuple[Situation, Role, float]] = {}
+        self._memory: dict[str, tuple[int, int, float]] = {}
         self._last_t: float | None = None
 
     def reset(self) -> None:
@@ -318,6 +321,48 @@ class EncounterTracker:
         entry = self._memory.get(target_id)
         return None if entry is None else entry[2]
 
+    def _check_call(self, target_ids: Sequence[str], t: float) -> None:
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t):
+            raise ColregsInputError(f"t: must be a finite time in seconds, got {t!r}")
+        if len(set(target_ids)) != len(target_ids):
+            seen: set[str] = set()
+            dup = next(i for i in target_ids if i in seen or seen.add(i))
+            raise ColregsInputError(f"targets: duplicate target id {dup!r}")
+        if self._last_t is not None and t < self._last_t:
+            self._memory.clear()
+        self._last_t = float(t)
+
+    def _apply_memory(self, res: EncounterArrays, target_ids: Sequence[str], t: float) -> EncounterArrays:
+        situation = res.situation.copy()
+        role = res.role.copy()
+        memory: dict[str, tuple[int, int, float]] = {}
+        for i in np.flatnonzero(res.risk).tolist():
+            tid = target_ids[i]
+            entry = self._memory.get(tid)
+            if entry is None:
+                entry = (int(situation[i]), int(role[i]), float(t))
+            else:
+                situation[i], role[i] = entry[0], entry[1]
+            memory[tid] = entry
+        self._memory = memory
+        return dataclasses.replace(res, situation=situation, role=role)
+
+    def assess_arrays(self, own: VesselState, target_ids: Sequence[str], target_x, target_y, target_course,
+                      target_speed, t: float) -> EncounterArrays:
+        """
+        Vectorised :meth:`assess` for targets held as 1-D arrays (north, east [m], course [rad], speed
+        [m/s]); the result covers every target, ``in_detection_area`` marks the assessed ones.
+        """
+        self._check_call(target_ids, t)
+        validate_state(own, "own ship")
+        tx, ty, tc, ts = validate_arrays(target_x=target_x, target_y=target_y, target_course=target_course,
+                                         target_speed=target_speed)
+        if tx.ndim != 1 or tx.shape[0] != len(target_ids):
+            raise ColregsInputError(f"target arrays: expected shape ({len(target_ids)},), got {tx.shape}")
+        res = _classify_core(np.float64(own.x), np.float64(own.y), np.float64(own.course),
+                             np.float64(own.speed), tx, ty, tc, ts, self.config)
+        return self._apply_memory(res, target_ids, t)
+
     def assess(self, own: VesselState, targets: Sequence[VesselState], t: float) -> list[Encounter]:
         """
         Assess ``targets`` at time ``t`` [s]; one :class:`Encounter` per target inside the detection
@@ -328,35 +373,12 @@ class EncounterTracker:
         ColregsInputError
             Bad state values, a non-finite ``t`` or two targets with the same id.
         """
-        if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t):
-            raise ColregsInputError(f"t: must be a finite time in seconds, got {t!r}")
         ids = [s.id for s in targets]
-        if len(set(ids)) != len(ids):
-            seen: set[str] = set()
-            dup = next(i for i in ids if i in seen or seen.add(i))
-            raise ColregsInputError(f"targets: duplicate target id {dup!r}")
-        if self._last_t is not None and t < self._last_t:
-            self._memory.clear()
-        self._last_t = float(t)
-        res = classify_encounters(own, targets, self.config)
-        memory: dict[str, tuple[Situation, Role, float]] = {}
-        out: list[Encounter] = []
-        in_area = res.in_detection_area.tolist()
-        risk = res.risk.tolist()
-        sit = res.situation.tolist()
-        role = res.role.tolist()
+        self._check_call(ids, t)
+        res = self._apply_memory(classify_encounters(own, targets, self.config), ids, t)
+        sit, role, risk = res.situation.tolist(), res.role.tolist(), res.risk.tolist()
         dcpa, tcpa, rng, brg = (res.dcpa.tolist(), res.tcpa.tolist(), res.range.tolist(),
                                 res.bearing.tolist())
-        for i, tid in enumerate(ids):
-            if not in_area[i]:
-                continue
-            if risk[i]:
-                entry = self._memory.get(tid) or (Situation(sit[i]), Role(role[i]), float(t))
-                memory[tid] = entry
-                s, r = entry[0], entry[1]
-            else:
-                s, r = Situation.SF, Role.NONE
-            out.append(Encounter(target_id=tid, situation=s, role=r, risk=risk[i], dcpa=dcpa[i],
-                                 tcpa=tcpa[i], range=rng[i], bearing=brg[i]))
-        self._memory = memory
-        return out
+        return [Encounter(target_id=ids[i], situation=_SITUATIONS[sit[i]], role=_ROLES[role[i]],
+                          risk=risk[i], dcpa=dcpa[i], tcpa=tcpa[i], range=rng[i], bearing=brg[i])
+                for i in np.flatnonzero(res.in_detection_area).tolist()]
