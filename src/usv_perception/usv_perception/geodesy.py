@@ -4,7 +4,9 @@ Geodesy: the one place where latitude/longitude enter or leave usv-cas (DESIGN.m
 A local tangent plane is anchored at an ``origin`` (WGS-84 latitude, longitude in degrees, height 0 m).
 Positions in the plane are east/north [m] (ENU, the scenario file's and the ROS ``map`` frame's
 convention); the core maths reads them as NED x = north, y = east. The conversion is pymap3d's exact
-geodetic <-> ENU transform on the WGS-84 ellipsoid, evaluated at sea level (h = 0).
+geodetic <-> ENU transform on the WGS-84 ellipsoid, evaluated at sea level (h = 0) both ways: a plane
+point is taken down to the sea surface below it, so a round trip plane -> lat/lon -> plane is exact to
+second order only (about 3 cm at 1.4 km, 1.5 m at 10 km from the origin), well inside a chart's accuracy.
 """
 from __future__ import annotations
 
