@@ -1,0 +1,103 @@
+"""
+The recorder node: every graph topic into a rosbag2 MCAP bag (``ros2 bag info`` reads it).
+
+Subscribes to ``/clock`` and every DESIGN.md topic of each vessel namespace (parameter ``namespaces``)
+as serialized messages (no deserialization), with the topic's QoS, and writes them through the rosbags
+writer of :mod:`usv_bringup.bags` with the offered QoS recorded. Bag times are the node's ROS time at
+reception (sim time under ``use_sim_time``), as ``ros2 bag record --use-sim-time`` would write them.
+
+The pending MCAP chunk is closed and the file flushed every ``flush_period_s`` of wall time (0.5 s), so
+a recorder killed with SIGKILL loses at most the last second; such a bag has no summary and no
+``metadata.yaml``: :func:`usv_bringup.replay.repair_bag` rebuilds both. On Ctrl-C (SIGINT) the bag is
+closed properly.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+
+from usv_model.base_node import ParamSpec, declare_parameters, steady_timer
+from usv_model.conversions import CLOCK_QOS, COMMAND_QOS, DEFAULT_QOS, LATCHED_QOS, RELIABLE_QOS, STATE_QOS
+from usv_model.conversions import message_class
+
+from .bags import BagWriter
+from .graph import topics_of
+
+#: The rclpy QoS of each QoS kind of usv_bringup.graph's topic table.
+_QOS: dict[str, QoSProfile] = {"reliable1": STATE_QOS, "reliable": RELIABLE_QOS, "default": DEFAULT_QOS,
+                               "latched": LATCHED_QOS, "clock": CLOCK_QOS, "command": COMMAND_QOS}
+
+PARAMS = (
+    ParamSpec("namespaces", ["/usv"], "Vessel namespaces whose topics are recorded.", string_array=True),
+    ParamSpec("bag_path", "", "Bag directory to create (must not exist)."),
+    ParamSpec("flush_period_s", 0.5, "Wall time between flushes of the bag file [s].", 0.01, 60.0),
+)
+
+
+@dataclass(frozen=True)
+class RecorderConfig:
+    """The recorder's parameters (see ``PARAMS``)."""
+
+    namespaces: tuple[str, ...]
+    bag_path: str
+    flush_period_s: float
+
+
+class RecorderNode(Node):
+    """Serialized messages of every graph topic into an MCAP bag (see the module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__("recorder")
+        values = declare_parameters(self, PARAMS)
+        values["namespaces"] = tuple(values["namespaces"])
+        self.config = RecorderConfig(**values)
+        if not self.config.bag_path:
+            raise ValueError("parameter 'bag_path' is required")
+        self.writer = BagWriter(Path(self.config.bag_path))
+        self.counts: dict[str, int] = {}
+        for topic, msgtype, qos in topics_of(list(self.config.namespaces)):
+            self.writer.add_topic(topic, msgtype, qos)
+            self.counts[topic] = 0
+            self.create_subscription(message_class(msgtype), topic, self._writer_for(topic), _QOS[qos], raw=True)
+        self._flush = steady_timer(self, self.config.flush_period_s, self.writer.flush)
+        self.get_logger().info(f"recording {len(self.counts)} topics into {self.config.bag_path}")
+
+    def _writer_for(self, topic: str):
+        def write(data: bytes) -> None:
+            # Writing the already serialized bytes is the caching: no parsing, no work beyond the copy.
+            self.writer.write_raw(topic, self.get_clock().now().nanoseconds, data)
+            self.counts[topic] += 1
+        return write
+
+    def close(self) -> None:
+        """Finish the bag (summary, metadata.yaml)."""
+        self.writer.close()
+        total = sum(self.counts.values())
+        rclpy.logging.get_logger(self.get_name()).info(f"bag closed: {total} messages, "
+                               f"{sum(1 for c in self.counts.values() if c)} of {len(self.counts)} topics")
+
+
+def main(args: list[str] | None = None) -> int:
+    """Record until Ctrl-C, then close the bag."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = RecorderNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

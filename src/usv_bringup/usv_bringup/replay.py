@@ -1,0 +1,266 @@
+"""
+``usv-cas replay``: re-run the COLREGs assessment and the FCS-MPC on a recorded bag's inputs and compare
+their decisions with the recorded ones; and :func:`repair_bag` for bags of a killed recorder.
+
+Pure Python (no rclpy): the bag is read with rosbags. For each vessel namespace with a ``pod_cmd`` topic,
+at each recorded ``state`` (a control instant) the inputs the nodes had are taken from the bag (the
+``targets`` stamped at that instant, the latched ``obstacles`` and ``goal``) and the cores run again:
+``EncounterTracker.assess`` (compared with the recorded ``encounters``: situation, role, risk) and
+``FcsMpc.step`` (compared with the recorded ``pod_cmd``: delta and n). Parameters come from the scenario
+(``--scenario``, or the bag directory's name when it is a bundled scenario) with ``--cas key=value``
+overrides, so a user tuning parameters sees which decisions change.
+"""
+from __future__ import annotations
+
+import math
+import shutil
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from usv_model.msgfields import stamp_nanoseconds
+
+from .bags import BagError, BagWriter, read_messages, topic_types
+from .graph import CLOCK_TOPIC, VESSEL_TOPICS
+
+#: Tolerances of "the same decision": the controller is deterministic, so these only absorb float noise.
+DELTA_TOL_RAD = 1e-9
+N_TOL_RPS = 1e-9
+
+
+# ---------------------------------------------------------------------- repair
+def _qos_kind(topic: str) -> str:
+    if topic == CLOCK_TOPIC[0]:
+        return CLOCK_TOPIC[2]
+    for suffix, _type, qos in VESSEL_TOPICS:
+        if topic.endswith("/" + suffix):
+            return qos
+    return "default"
+
+
+def read_mcap_stream(path: Path) -> tuple[dict[int, tuple[str, str]], list[tuple[int, int, bytes]]]:
+    """
+    Every complete message of an MCAP file, read front to back (no summary needed).
+
+    Returns ``({channel id: (topic, schema name)}, [(channel id, log time [ns], data)])``; a record cut
+    off by a kill ends the read without error.
+    """
+    from mcap.records import Channel, Message, Schema
+    from mcap.stream_reader import StreamReader
+
+    channels: dict[int, tuple[str, str]] = {}
+    schemas: dict[int, str] = {}
+    messages: list[tuple[int, int, bytes]] = []
+    with open(path, "rb") as f:
+        reader = StreamReader(f, skip_magic=False)
+        try:
+            for record in reader.records:
+                if isinstance(record, Schema):
+                    schemas[record.id] = record.name
+                elif isinstance(record, Channel):
+                    channels[record.id] = (record.topic, schemas.get(record.schema_id, ""))
+                elif isinstance(record, Message):
+                    messages.append((record.channel_id, record.log_time, bytes(record.data)))
+        except Exception:  # noqa: BLE001 - the truncated tail of a killed recorder: stop there
+            pass
+    return channels, messages
+
+
+def repair_bag(mcap_path: str | Path) -> Path:
+    """
+    Rewrite a bag whose recorder was killed (no MCAP summary, no metadata.yaml) into a complete one.
+
+    Every complete message is kept; the file is replaced and ``metadata.yaml`` written beside it.
+    Returns the path of the repaired ``.mcap``.
+    """
+    mcap_path = Path(mcap_path)
+    channels, messages = read_mcap_stream(mcap_path)
+    if not channels:
+        raise BagError(f"{mcap_path}: no channel could be read; not a usable MCAP file")
+    tmp_root = mcap_path.parent / (mcap_path.stem + ".repair")
+    shutil.rmtree(tmp_root, ignore_errors=True)
+    tmp_root.mkdir()
+    new_dir = tmp_root / mcap_path.stem
+    with BagWriter(new_dir) as writer:
+        for topic, msgtype in channels.values():
+            writer.add_topic(topic, msgtype, _qos_kind(topic))
+        for channel_id, t_ns, data in sorted(messages, key=lambda m: m[1]):
+            writer.write_raw(channels[channel_id][0], t_ns, data)
+    shutil.move(str(new_dir / mcap_path.name), str(mcap_path))
+    shutil.move(str(new_dir / "metadata.yaml"), str(mcap_path.parent / "metadata.yaml"))
+    shutil.rmtree(tmp_root, ignore_errors=True)
+    return mcap_path
+
+
+# ---------------------------------------------------------------------- replay
+@dataclass
+class InstantResult:
+    """One control instant of one vessel: recorded and re-computed decisions."""
+
+    t: float
+    recorded_cmd: tuple[float, float] | None
+    replayed_cmd: tuple[float, float]
+    recorded_encounters: list[tuple[str, int, int, bool]]
+    replayed_encounters: list[tuple[str, int, int, bool]]
+
+    @property
+    def command_matches(self) -> bool:
+        if self.recorded_cmd is None:
+            return False
+        return abs(self.recorded_cmd[0] - self.replayed_cmd[0]) <= DELTA_TOL_RAD and \
+            abs(self.recorded_cmd[1] - self.replayed_cmd[1]) <= N_TOL_RPS
+
+    @property
+    def encounters_match(self) -> bool:
+        return self.recorded_encounters == self.replayed_encounters
+
+
+@dataclass
+class ReplayResult:
+    """Everything ``usv-cas replay`` compared, per namespace."""
+
+    bag: Path
+    scenario: str | None
+    instants: dict[str, list[InstantResult]] = field(default_factory=dict)
+
+    def mismatches(self) -> dict[str, dict[str, int]]:
+        """``{namespace: {"commands": n, "encounters": n, "instants": n}}``."""
+        return {ns: {"instants": len(items), "commands": sum(not r.command_matches for r in items),
+                     "encounters": sum(not r.encounters_match for r in items)}
+                for ns, items in self.instants.items()}
+
+    @property
+    def identical(self) -> bool:
+        """Whether every decision and every encounter verdict was reproduced."""
+        return all(m["commands"] == 0 and m["encounters"] == 0 and m["instants"] > 0
+                   for m in self.mismatches().values()) and bool(self.instants)
+
+    def report(self) -> str:
+        """The human-readable comparison."""
+        lines = [f"replay of {self.bag} (parameters: {self.scenario or 'paper defaults'})"]
+        for ns, items in self.instants.items():
+            m = self.mismatches()[ns]
+            d_delta = max((abs(r.recorded_cmd[0] - r.replayed_cmd[0]) for r in items if r.recorded_cmd),
+                          default=0.0)
+            d_n = max((abs(r.recorded_cmd[1] - r.replayed_cmd[1]) for r in items if r.recorded_cmd), default=0.0)
+            lines.append(f"  {ns}: {m['instants']} control instants, {m['commands']} pod_cmd differ "
+                         f"(max |d delta| {math.degrees(d_delta):.4f} deg, max |d n| {d_n * 60:.2f} r/min), "
+                         f"{m['encounters']} encounter sets differ")
+            shown = 0
+            for r in items:
+                if (r.command_matches and r.encounters_match) or shown >= 5:
+                    continue
+                shown += 1
+                rec = "none" if r.recorded_cmd is None else \
+                    f"delta {math.degrees(r.recorded_cmd[0]):+.2f} deg n {r.recorded_cmd[1] * 60:.0f} r/min"
+                lines.append(f"    t = {r.t:7.1f} s: recorded {rec}; replayed delta "
+                             f"{math.degrees(r.replayed_cmd[0]):+.2f} deg n {r.replayed_cmd[1] * 60:.0f} r/min"
+                             + ("" if r.encounters_match else
+                                f"; encounters {r.recorded_encounters} -> {r.replayed_encounters}"))
+        lines.append("IDENTICAL" if self.identical else "DIFFERENT")
+        return "\n".join(lines)
+
+
+def _bag_dir(path: Path) -> Path:
+    return path.parent if path.suffix == ".mcap" else path
+
+
+def infer_scenario(bag: Path) -> str | None:
+    """The bundled scenario named like the bag directory (``bags/coop-head-on/``), if any."""
+    from usv_sim.scenario import bundled_scenarios
+
+    name = _bag_dir(bag).name
+    return name if name.replace("_", "-") in bundled_scenarios() else None
+
+
+def _enc_key(e: Any) -> tuple[str, int, int, bool]:
+    return (str(e.target_id), int(e.situation), int(e.role), bool(e.risk))
+
+
+def replay_bag(bag: str | Path, scenario: str | None = None, cas_overrides: dict[str, Any] | None = None
+               ) -> ReplayResult:
+    """Re-run colregs and fcsmpc on every control instant of ``bag``; see the module docstring."""
+    from usv_colregs.colregs_node import own_vessel_state  # pure helpers of the nodes' modules
+    from usv_colregs.encounter import EncounterTracker
+    from usv_colregs.msgfields import encounters_from_array
+    from usv_fcsmpc.controller import FcsMpc
+    from usv_fcsmpc.msgfields import obstacles_from_array
+    from usv_model.msgfields import state_from_own_ship
+    from usv_perception.msgfields import vessel_states_from_array
+
+    bag = Path(bag)
+    scenario = scenario or infer_scenario(bag)
+    types = topic_types(_bag_dir(bag))
+    namespaces = sorted(t[: -len("/pod_cmd")] for t in types if t.endswith("/pod_cmd"))
+    result = ReplayResult(bag, scenario)
+    wanted = [f"{ns}/{s}" for ns in namespaces for s in ("state", "targets", "encounters", "obstacles", "goal",
+                                                           "pod_cmd")]
+    per_topic: dict[str, list[Any]] = defaultdict(list)
+    for topic, _type, _t, msg in read_messages(_bag_dir(bag), wanted):
+        per_topic[topic].append(msg)
+    vessel_ids = {}
+    for ns in namespaces:
+        states = per_topic[f"{ns}/state"]
+        if states:
+            vessel_ids[ns] = states[0].id
+    for ns in namespaces:
+        if ns not in vessel_ids:
+            continue
+        colregs_cfg, mpc_cfg, model = _configs(scenario, vessel_ids[ns], cas_overrides)
+        assessor = EncounterTracker(colregs_cfg)
+        controller = FcsMpc(mpc_cfg, model)
+        targets = {stamp_nanoseconds(m.header.stamp): m for m in per_topic[f"{ns}/targets"]}
+        encounters = {stamp_nanoseconds(m.header.stamp): m for m in per_topic[f"{ns}/encounters"]}
+        commands = {}
+        for m in per_topic[f"{ns}/pod_cmd"]:
+            if not m.safe_stop:
+                commands[stamp_nanoseconds(m.state_stamp)] = (float(m.delta_cmd_rad), float(m.n_cmd_rps))
+        obstacles_msgs = per_topic[f"{ns}/obstacles"]
+        obstacles = obstacles_from_array(obstacles_msgs[-1]) if obstacles_msgs else []
+        goals = per_topic[f"{ns}/goal"]
+        if not goals:
+            continue
+        goal = (float(goals[-1].point.y), float(goals[-1].point.x))
+        items = []
+        seen = set()
+        for state_msg in per_topic[f"{ns}/state"]:
+            key = stamp_nanoseconds(state_msg.header.stamp)
+            if key in seen or key not in commands:
+                continue  # a finished vessel's state, or one the recorder saw without its answer
+            seen.add(key)
+            state, t = state_from_own_ship(state_msg)
+            tgt = vessel_states_from_array(targets[key]) if key in targets else []
+            replayed_enc = assessor.assess(own_vessel_state(state_msg), tgt, t)
+            recorded_enc = encounters_from_array(encounters[key]) if key in encounters else []
+            decision = controller.step(state, t, tgt, obstacles, goal=goal,
+                                       encounters=recorded_enc if key in encounters else [])
+            items.append(InstantResult(t, commands.get(key), (float(decision.delta_cmd), float(decision.n_cmd)),
+                                       [_enc_key(e) for e in recorded_enc], [_enc_key(e) for e in replayed_enc]))
+        result.instants[ns] = items
+    return result
+
+
+def _configs(scenario: str | None, vessel_id: str, overrides: dict[str, Any] | None) -> tuple[Any, Any, Any]:
+    from usv_colregs.config import ColregsConfig
+    from usv_fcsmpc.config import FcsMpcConfig
+    from usv_model.params import ModelParams
+    from usv_sim.vessels import build_cas_config
+
+    cas: dict[str, Any] = {}
+    model = ModelParams()
+    source = "<replay>"
+    if scenario:
+        from usv_sim.scenario import load_scenario
+
+        loaded = load_scenario(scenario)
+        spec = next((v for v in loaded.all_vessels if v.id == vessel_id), None)
+        if spec is not None:
+            cas = dict(spec.cas)
+            model = spec.model or model
+            source = f"{loaded.source}: {vessel_id}.cas"
+    cas.update(overrides or {})
+    if not cas and not scenario:
+        return ColregsConfig(), FcsMpcConfig(own_radius_m=model.radius_m), model
+    config = build_cas_config(cas, source, model)
+    return config.colregs, config.mpc, model

@@ -1,0 +1,5 @@
+# Defaults of usv_colregs colregs_node (the COLREGs settings come from the scenario vessel's cas: block).
+/**:
+  ros__parameters:
+    sync_wait_s: 0.1
+    max_state_age_s: 2.0

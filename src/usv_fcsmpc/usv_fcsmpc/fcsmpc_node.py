@@ -1,0 +1,248 @@
+"""
+The FCS-MPC node (Decision layer, Sect. V): state, targets, obstacles, goal, encounters in; ``pod_cmd``
+(delta_r, n), ``cas/status`` and ``cas/predicted_path`` out, once per control interval.
+
+A decision answers one own-ship state (the simulator or the bridge publishes it at each control instant):
+when a state arrives the node waits up to ``sync_wait_s`` of wall time for the ``targets`` and
+``encounters`` stamped at that instant (the tracker and colregs nodes answer the same state), then runs
+:meth:`usv_fcsmpc.controller.FcsMpc.step` and publishes ``pod_cmd`` with ``state_stamp`` = the state's
+stamp. A timer on ROS time at the control interval is the watchdog: when the newest state is older than
+``stale_intervals`` control intervals (2) or there is none, or no goal is known, it publishes the safe
+command (n = 0, delta = 0, ``safe_stop``) and says why in ``cas/status`` (``MODE_STALE_INPUT``).
+
+Every subscription validates what arrives (finite, in range, fresh); a bad message is dropped, counted
+and logged (throttled), and the node keeps running on its last good inputs.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import rclpy
+from geometry_msgs.msg import PointStamped
+from nav_msgs.msg import Path
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from usv_colregs.msgfields import encounter_array_problems, encounters_from_array
+from usv_model.base_node import InputGate, ParamSpec, declare_parameters, gate_summary, steady_timer
+from usv_model.conversions import COMMAND_QOS, DEFAULT_QOS, LATCHED_QOS, RELIABLE_QOS, STATE_QOS, to_ros
+from usv_model.msgfields import (
+    own_ship_state_problems,
+    pod_command_fields,
+    stamp_nanoseconds,
+    stamp_seconds,
+    state_from_own_ship,
+)
+from usv_model.params import ModelParams
+from usv_msgs.msg import CasStatus, EncounterArray, ObstacleArray, OwnShipState, PodCommand, TargetTrackArray
+from usv_perception.msgfields import track_array_problems, vessel_states_from_array
+
+from .config import FcsMpcConfig
+from .controller import FcsMpc
+from .msgfields import (
+    cas_status_fields,
+    goal_problems,
+    obstacle_array_problems,
+    obstacles_from_array,
+    path_fields,
+    safe_status_fields,
+)
+
+PARAMS = (
+    ParamSpec("scenario", "", "Scenario whose vessel's model and CAS settings apply; '' = paper defaults."),
+    ParamSpec("vessel_id", "", "Id of the vessel in the scenario."),
+    ParamSpec("sync_wait_s", 0.2, "Wall time to wait for the targets and encounters of a state's instant "
+              "before deciding without them [s].", 0.0, 10.0),
+    ParamSpec("stale_intervals", 2.0, "A state older than this many control intervals (ROS time) is stale: "
+              "safe command.", 0.5, 100.0),
+)
+
+
+@dataclass(frozen=True)
+class FcsMpcNodeConfig:
+    """The fcsmpc node's parameters (see ``PARAMS``)."""
+
+    scenario: str
+    vessel_id: str
+    sync_wait_s: float
+    stale_intervals: float
+
+
+def controller_for(scenario: str, vessel_id: str) -> tuple[FcsMpcConfig, ModelParams]:
+    """The FCS-MPC configuration and prediction model of a scenario vessel, else the paper defaults."""
+    if not (scenario and vessel_id):
+        return FcsMpcConfig(), ModelParams()
+    from usv_sim.scenario import load_scenario
+    from usv_sim.vessels import build_cas_config
+
+    loaded = load_scenario(scenario)
+    spec = next(v for v in loaded.all_vessels if v.id == vessel_id)
+    model = spec.model or ModelParams()
+    return build_cas_config(spec.cas, f"{loaded.source}: {spec.id}.cas", model).mpc, model
+
+
+class FcsMpcNode(Node):
+    """One decision per control instant (see the module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__("fcsmpc")
+        self.config = FcsMpcNodeConfig(**declare_parameters(self, PARAMS))
+        mpc_config, model = controller_for(self.config.scenario, self.config.vessel_id)
+        self.mpc_config = mpc_config
+        self.controller = FcsMpc(mpc_config, model)
+        self.interval_s = float(mpc_config.control_interval_s)
+        self.path_step_s = float(mpc_config.prediction_time_s) / max(1, int(mpc_config.prediction_steps))
+        self.state: OwnShipState | None = None
+        self.state_ns = -1
+        self.state_wall = 0.0
+        self.done_ns = -1
+        self.targets: TargetTrackArray | None = None
+        self.targets_ns = -1
+        self.encounters: EncounterArray | None = None
+        self.encounters_ns = -1
+        self.obstacles: list[Any] = []
+        self.goal: tuple[float, float] | None = None
+        self.safe_reason = ""
+        self.gates = {name: InputGate(self, name) for name in ("state", "targets", "encounters", "obstacles",
+                                                                "goal")}
+        self.cmd_pub = self.create_publisher(PodCommand, "pod_cmd", COMMAND_QOS)
+        self.status_pub = self.create_publisher(CasStatus, "cas/status", DEFAULT_QOS)
+        self.path_pub = self.create_publisher(Path, "cas/predicted_path", DEFAULT_QOS)
+        self.create_subscription(ObstacleArray, "obstacles", self.on_obstacles, LATCHED_QOS)
+        self.create_subscription(PointStamped, "goal", self.on_goal, LATCHED_QOS)
+        self.create_subscription(TargetTrackArray, "targets", self.on_targets, RELIABLE_QOS)
+        self.create_subscription(EncounterArray, "encounters", self.on_encounters, RELIABLE_QOS)
+        self.create_subscription(OwnShipState, "state", self.on_state, STATE_QOS)
+        self._work = steady_timer(self, 1e-4, self._on_work, autostart=False)
+        self._sync = steady_timer(self, 0.01, self._on_sync)
+        self._watchdog = self.create_timer(self.interval_s, self._on_watchdog)  # ROS time (sim time)
+        self.decisions = 0
+        self.safe_commands = 0
+
+    # ------------------------------------------------------------------ callbacks: validate and cache
+    def on_state(self, msg: OwnShipState) -> None:
+        if not self.gates["state"].admit(own_ship_state_problems(msg)):
+            return
+        stamp_ns = stamp_nanoseconds(msg.header.stamp)
+        if stamp_ns <= self.done_ns:
+            self.gates["state"].reject(f"state stamp {stamp_ns * 1e-9:.3f} s is not newer than the last answered")
+            return
+        self.state = msg
+        self.state_ns = stamp_ns
+        self.state_wall = time.monotonic()
+        self._work.reset()
+
+    def on_targets(self, msg: TargetTrackArray) -> None:
+        if self.gates["targets"].admit(track_array_problems(msg)):
+            self.targets = msg
+            self.targets_ns = stamp_nanoseconds(msg.header.stamp)
+            self._work.reset()
+
+    def on_encounters(self, msg: EncounterArray) -> None:
+        if self.gates["encounters"].admit(encounter_array_problems(msg)):
+            self.encounters = msg
+            self.encounters_ns = stamp_nanoseconds(msg.header.stamp)
+            self._work.reset()
+
+    def on_obstacles(self, msg: ObstacleArray) -> None:
+        if not self.gates["obstacles"].admit(obstacle_array_problems(msg)):
+            return
+        try:
+            self.obstacles = obstacles_from_array(msg)
+        except ValueError as exc:  # ObstacleError: zero-area polygon and the like
+            self.gates["obstacles"].reject(str(exc))
+
+    def on_goal(self, msg: PointStamped) -> None:
+        if self.gates["goal"].admit(goal_problems(msg)):
+            self.goal = (float(msg.point.y), float(msg.point.x))  # ENU -> NED
+
+    # ------------------------------------------------------------------ timers: the work
+    def _pending(self) -> bool:
+        return self.state is not None and self.state_ns > self.done_ns
+
+    def _on_work(self) -> None:
+        self._work.cancel()
+        if self._pending() and self.targets_ns >= self.state_ns and self.encounters_ns >= self.state_ns:
+            self._decide()
+
+    def _on_sync(self) -> None:
+        if self._pending() and time.monotonic() - self.state_wall >= self.config.sync_wait_s:
+            self._decide()
+
+    def _on_watchdog(self) -> None:
+        now_s = self.get_clock().now().nanoseconds * 1e-9
+        if self.state is None:
+            self._publish_safe(now_s, 0.0, "no own-ship state received")
+            return
+        age = now_s - self.state_ns * 1e-9
+        if age > self.config.stale_intervals * self.interval_s:
+            self._publish_safe(now_s, self.state_ns * 1e-9,
+                               f"own-ship state is {age:.1f} s old (> {self.config.stale_intervals:g} control "
+                               "intervals)")
+
+    def _decide(self) -> None:
+        state_msg = self.state
+        assert state_msg is not None
+        self.done_ns = self.state_ns
+        t = stamp_seconds(state_msg.header.stamp)
+        now_s = self.get_clock().now().nanoseconds * 1e-9
+        if now_s - t > self.config.stale_intervals * self.interval_s:
+            self._publish_safe(now_s, t, f"own-ship state is {now_s - t:.1f} s old")
+            return
+        if self.goal is None:
+            self._publish_safe(now_s, t, "no goal received")
+            return
+        targets = vessel_states_from_array(self.targets) if self.targets is not None else []
+        encounters = encounters_from_array(self.encounters) if self.encounters is not None and \
+            self.encounters_ns == self.state_ns else []
+        state, _ = state_from_own_ship(state_msg)
+        try:
+            decision = self.controller.step(state, t, targets, self.obstacles, goal=self.goal,
+                                            encounters=encounters)
+        except ValueError as exc:  # InputError: inputs the gates let through but the controller refuses
+            self._publish_safe(now_s, t, f"controller refused the inputs: {exc}")
+            return
+        self.cmd_pub.publish(to_ros(PodCommand, pod_command_fields(now_s, t, decision.delta_cmd, decision.n_cmd)))
+        self.status_pub.publish(to_ros(CasStatus, cas_status_fields(decision, now_s, t)))
+        self.path_pub.publish(to_ros(Path, path_fields(decision.predicted_path, t, self.path_step_s)))
+        self.decisions += 1
+        if self.safe_reason:
+            self.get_logger().info(f"control resumed at t = {t:.1f} s")
+            self.safe_reason = ""
+
+    def _publish_safe(self, now_s: float, state_t: float, reason: str) -> None:
+        self.cmd_pub.publish(to_ros(PodCommand, pod_command_fields(now_s, state_t, 0.0, 0.0, safe_stop=True)))
+        self.status_pub.publish(to_ros(CasStatus, safe_status_fields(now_s, state_t, reason)))
+        self.safe_commands += 1
+        if reason != self.safe_reason:
+            self.get_logger().warning(f"safe command (n = 0, delta = 0): {reason}")
+            self.safe_reason = reason
+
+    def summary(self) -> str:
+        """Decisions, safe commands and the input gates' counts."""
+        return (f"{self.decisions} decisions, {self.safe_commands} safe commands; "
+                f"{gate_summary(self.gates.values())}")
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the fcsmpc node until Ctrl-C."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = FcsMpcNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            # The context is shut down by now (Ctrl-C): log without the rosout publisher.
+            rclpy.logging.get_logger(node.get_fully_qualified_name()).info(node.summary())
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,124 @@
+"""
+rclpy helpers every usv-cas node shares: parameters with descriptors, steady-clock timers, input gates.
+
+This module imports rclpy (its name ends in ``_node``, DESIGN.md's rule); the cores never import it.
+
+* :class:`ParamSpec` / :func:`declare_parameters`: each parameter declared once with a
+  ``ParameterDescriptor`` (description, range); the node reads the values into its frozen dataclass.
+* :func:`steady_timer`: a timer on the steady clock, for work that must run while sim time stands still
+  (lockstep) and for watchdogs.
+* :class:`InputGate`: the validation edge of a subscription: a bad message is dropped, counted and
+  logged (throttled), and the node keeps running.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.timer import Timer
+
+#: Throttle of the "dropped a bad message" warnings [s of wall time].
+BAD_INPUT_LOG_THROTTLE_S = 5.0
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """
+    One node parameter: name, default (its type is the parameter's type), description and range.
+
+    ``minimum``/``maximum`` apply to numbers; a string-array parameter takes ``default=[""]``-free
+    lists via ``string_array=True``.
+    """
+
+    name: str
+    default: Any
+    description: str
+    minimum: float | None = None
+    maximum: float | None = None
+    string_array: bool = False
+
+
+def _descriptor(spec: ParamSpec) -> ParameterDescriptor:
+    desc = ParameterDescriptor(description=spec.description)
+    if isinstance(spec.default, bool) or spec.string_array:
+        return desc
+    if isinstance(spec.default, float) and (spec.minimum is not None or spec.maximum is not None):
+        desc.floating_point_range = [FloatingPointRange(
+            from_value=float(spec.minimum if spec.minimum is not None else -1e300),
+            to_value=float(spec.maximum if spec.maximum is not None else 1e300), step=0.0)]
+    elif isinstance(spec.default, int) and (spec.minimum is not None or spec.maximum is not None):
+        desc.integer_range = [IntegerRange(
+            from_value=int(spec.minimum if spec.minimum is not None else -(2**62)),
+            to_value=int(spec.maximum if spec.maximum is not None else 2**62), step=1)]
+    return desc
+
+
+def declare_parameters(node: Node, specs: Iterable[ParamSpec]) -> dict[str, Any]:
+    """Declare every spec on ``node`` and return ``{name: value}`` (string arrays as lists)."""
+    from rclpy.parameter import Parameter
+
+    values: dict[str, Any] = {}
+    for spec in specs:
+        if spec.string_array:
+            param = node.declare_parameter(spec.name, Parameter.Type.STRING_ARRAY, _descriptor(spec))
+            value = param.value
+            values[spec.name] = list(value) if value is not None else list(spec.default)
+        else:
+            values[spec.name] = node.declare_parameter(spec.name, spec.default, _descriptor(spec)).value
+    return values
+
+
+def steady_timer(node: Node, period_s: float, callback: Callable[[], None], autostart: bool = True) -> Timer:
+    """A timer of ``period_s`` wall seconds on the steady clock; ``autostart=False`` creates it cancelled."""
+    timer = node.create_timer(period_s, callback, clock=Clock(clock_type=ClockType.STEADY_TIME))
+    if not autostart:
+        timer.cancel()
+    return timer
+
+
+def finite(values: Sequence[float]) -> bool:
+    """Whether every value is a finite number."""
+    return all(math.isfinite(v) for v in values)
+
+
+class InputGate:
+    """
+    Count and log (throttled) the messages a node drops on one topic.
+
+    Parameters
+    ----------
+    node : Node
+    topic : str
+        Topic name for the messages.
+    """
+
+    def __init__(self, node: Node, topic: str):
+        self._node = node
+        self.topic = topic
+        self.accepted = 0
+        self.dropped = 0
+
+    def admit(self, problems: Sequence[str]) -> bool:
+        """True (and count it accepted) when ``problems`` is empty; else drop, count and warn."""
+        if not problems:
+            self.accepted += 1
+            return True
+        self.dropped += 1
+        self._node.get_logger().warning(
+            f"dropped message on {self.topic} ({self.dropped} so far): {'; '.join(problems)}",
+            throttle_duration_sec=BAD_INPUT_LOG_THROTTLE_S)
+        return False
+
+    def reject(self, reason: str) -> bool:
+        """Drop a message for ``reason`` (count and warn); returns False."""
+        return self.admit([reason])
+
+
+def gate_summary(gates: Iterable[InputGate]) -> str:
+    """``topic: accepted/dropped`` of each gate, for the node's final log line."""
+    return ", ".join(f"{g.topic}: {g.accepted} ok / {g.dropped} dropped" for g in gates)

@@ -1,0 +1,7 @@
+# Defaults of usv_perception tracker_node (a scenario vessel's cas: block overrides the core settings).
+/**:
+  ros__parameters:
+    detection_range_m: 500.0     # Table 2
+    max_age_s: 30.0
+    sync_wait_s: 0.05
+    max_state_age_s: 2.0

@@ -1,0 +1,467 @@
+"""
+The simulator node (Execution layer stand-in for the boat): the usv_sim ``World`` of a scenario on ROS 2.
+
+Publishes ``/clock`` and, per pod-driven vessel namespace (``/usv``, ``/tv1``, ...), ``state`` at each
+control instant, ``odom`` every 0.1 s, ``ais/reports`` (the reports of the other vessels, as the world
+transmits them, and an empty batch at each control instant) and ``obstacles`` (latched); takes
+``pod_cmd``.
+
+Pace (parameter ``real_time_factor``):
+
+* ``0.0``, lockstep: at each control instant the node publishes the state and waits for the ``pod_cmd``
+  whose ``state_stamp`` equals that state's stamp, up to ``lockstep_timeout_s`` of wall time; on timeout
+  it keeps the last command and counts a missed deadline. Sim time runs as fast as the graph answers.
+* ``> 0``: the world advances at that multiple of wall-clock pace and applies the newest command.
+
+Either way a vessel that has had no accepted ``pod_cmd`` for ``command_timeout_s`` (3 s) of sim time
+gets the safe command (n -> 0, delta -> 0). Every ``pod_cmd`` is validated (finite, in range); a bad one
+is dropped, counted and logged. The order of a control instant is the in-process loop's
+(``usv_sim.loop``): goal checks, end checks, decisions, then the world steps.
+
+At the end (own ship in its goal, or ``duration_s``) the node writes its run log (``log_path``, the 0.1 s
+states of every vessel and the run summary) and exits with status 0.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import rclpy
+from nav_msgs.msg import Odometry
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.task import Future
+from rosgraph_msgs.msg import Clock
+
+from usv_model import dynamics as dyn
+from usv_model.base_node import InputGate, ParamSpec, declare_parameters, gate_summary, steady_timer
+from usv_model.conversions import (
+    CLOCK_QOS,
+    COMMAND_QOS,
+    DEFAULT_QOS,
+    LATCHED_QOS,
+    RELIABLE_QOS,
+    STATE_QOS,
+    to_ros,
+)
+from usv_model.msgfields import own_ship_state_fields, pod_command_problems, stamp_nanoseconds
+from usv_msgs.msg import ObstacleArray, OwnShipState, PodCommand, TargetTrackArray
+from usv_perception.msgfields import report_array_fields
+
+from . import msgfields
+from .scenario import load_scenario
+from .vessels import PodVessel, build_cas_config
+from .world import DEFAULT_SUBSTEPS, OUTPUT_STEP_S, World
+
+_NS = 1_000_000_000
+
+PARAMS = (
+    ParamSpec("scenario", "", "Scenario name (bundled) or file (usv-scenario/1)."),
+    ParamSpec("real_time_factor", 0.0, "0 = lockstep with the controllers; > 0 = that multiple of wall-clock "
+              "pace.", 0.0, 100.0),
+    ParamSpec("substeps", DEFAULT_SUBSTEPS, "RK4 steps per 0.1 s output step.", 1, 100),
+    ParamSpec("lockstep_timeout_s", 1.0, "Lockstep: wall time to wait for the pod_cmd answering a state "
+              "before keeping the last command (a missed deadline) [s].", 0.001, 60.0),
+    ParamSpec("command_timeout_s", 3.0, "Sim time without an accepted pod_cmd after which the vessel gets "
+              "the safe command n = 0, delta = 0 [s].", 0.1, 3600.0),
+    ParamSpec("startup_timeout_s", 120.0, "Wall time to wait for the graph before giving up [s].",
+              0.0, 3600.0),
+    ParamSpec("settle_s", 0.5, "Wall time to wait after the graph is complete, for latched topics to "
+              "reach late subscribers [s].", 0.0, 60.0),
+    ParamSpec("wait_for_nodes", [], "Fully qualified names of nodes to wait for before t = 0.",
+              string_array=True),
+    ParamSpec("min_state_subscribers", 3, "Subscribers each vessel's state topic must have before t = 0 "
+              "(tracker, colregs, fcsmpc).", 0, 100),
+    ParamSpec("log_path", "", "Where to write the run log (.npz with a .json summary beside it); '' = none."),
+    ParamSpec("progress_period_s", 10.0, "Sim time between progress log lines [s]; 0 = none.", 0.0, 1e6),
+)
+
+
+@dataclass(frozen=True)
+class SimNodeConfig:
+    """The sim node's parameters (see ``PARAMS``)."""
+
+    scenario: str
+    real_time_factor: float
+    substeps: int
+    lockstep_timeout_s: float
+    command_timeout_s: float
+    startup_timeout_s: float
+    settle_s: float
+    wait_for_nodes: tuple[str, ...]
+    min_state_subscribers: int
+    log_path: str
+    progress_period_s: float
+
+
+class _VesselIo:
+    """Publishers, subscription and command bookkeeping of one pod-driven vessel."""
+
+    def __init__(self, node: Node, vessel: PodVessel, namespace: str, interval_steps: int):
+        self.vessel = vessel
+        self.ns = namespace.rstrip("/")
+        self.interval_steps = interval_steps
+        self.state_pub = node.create_publisher(OwnShipState, f"{self.ns}/state", STATE_QOS)
+        self.odom_pub = node.create_publisher(Odometry, f"{self.ns}/odom", DEFAULT_QOS)
+        self.reports_pub = node.create_publisher(TargetTrackArray, f"{self.ns}/ais/reports", RELIABLE_QOS)
+        self.obstacles_pub = node.create_publisher(ObstacleArray, f"{self.ns}/obstacles", LATCHED_QOS)
+        self.gate = InputGate(node, f"{self.ns}/pod_cmd")
+        self.latest_cmd: PodCommand | None = None
+        self.cmd_sim_t = 0.0            # sim time of the last accepted command (0 = the start)
+        self.missed_deadlines = 0
+        self.safe_stops = 0
+        self.commands_applied = 0
+        self.safe_active = False
+        node.create_subscription(PodCommand, f"{self.ns}/pod_cmd", self.on_pod_cmd, COMMAND_QOS)
+        self.kick: Any = None
+        self.now_sim = lambda: 0.0
+
+    def on_pod_cmd(self, msg: PodCommand) -> None:
+        if not self.gate.admit(pod_command_problems(msg, self.vessel.params.delta_max_rad * 3.0,
+                                                    self.vessel.params.n_max_rps * 1.5)):
+            return
+        self.latest_cmd = msg
+        if self.kick is not None:
+            self.kick()
+
+
+class SimNode(Node):
+    """The world of a scenario on ROS 2 (see the module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__("sim")
+        values = declare_parameters(self, PARAMS)
+        values["wait_for_nodes"] = tuple(values["wait_for_nodes"])
+        self.config = SimNodeConfig(**values)
+        if not self.config.scenario:
+            raise ValueError("parameter 'scenario' is required")
+        self.scenario = load_scenario(self.config.scenario)
+        self.world = World.from_scenario(self.scenario, substeps=self.config.substeps)
+        self.finished: Future = Future()
+        self.clock_pub = self.create_publisher(Clock, "/clock", CLOCK_QOS)
+        self.io: dict[str, _VesselIo] = {}
+        for vessel in self.world.pod_vessels():
+            cas = build_cas_config(vessel.spec.cas, f"{self.scenario.source}: {vessel.id}.cas", vessel.params)
+            steps = max(1, round(cas.mpc.control_interval_s / OUTPUT_STEP_S))
+            io = _VesselIo(self, vessel, vessel.spec.namespace, steps)
+            io.kick = self._kick
+            self.io[vessel.id] = io
+        self.n_max = math.floor(self.scenario.duration_s / OUTPUT_STEP_S + 1e-9) + 1
+        self.i = 0
+        self.goal_by: dict[str, float | None] = {vid: None for vid in self.io}
+        self.pending: dict[str, int] = {}       # vessel id -> stamp [ns] of the state awaiting its command
+        self.pending_wall = 0.0
+        self.phase = "startup"
+        self.start_wall = time.monotonic()
+        self.ready_wall: float | None = None
+        self.run_wall0 = 0.0
+        self.next_progress = self.config.progress_period_s
+        self.log_t: list[float] = []
+        self.log_states: dict[str, list[np.ndarray]] = {vid: [] for vid in self.world.vessels}
+        self.log_course: dict[str, list[float]] = {vid: [] for vid in self.world.vessels}
+        self.log_speed: dict[str, list[float]] = {vid: [] for vid in self.world.vessels}
+        self.log_cmd: list[tuple[float, str, float, float, bool]] = []
+        self._work = steady_timer(self, 1e-4, self._on_work, autostart=False)
+        self._watch = steady_timer(self, 0.02, self._on_watch)
+        self._pace = None
+        if self.config.real_time_factor > 0.0:
+            self._pace = steady_timer(self, OUTPUT_STEP_S / self.config.real_time_factor, self._on_pace,
+                                      autostart=False)
+        rtf = self.config.real_time_factor
+        mode = "lockstep" if rtf == 0.0 else f"{rtf}x real time"
+        self.get_logger().info(f"scenario {self.scenario.name} ({self.scenario.source}), {mode}, vessels "
+                               f"{list(self.world.vessels)}; waiting for the graph")
+
+    # ------------------------------------------------------------------ callbacks and timers
+    def _kick(self) -> None:
+        if self.phase == "await":
+            self._work.reset()
+
+    def _on_work(self) -> None:
+        self._work.cancel()
+        if self.phase == "await":
+            self._advance_lockstep()
+
+    def _on_watch(self) -> None:
+        now = time.monotonic()
+        if self.phase == "startup":
+            self._check_startup(now)
+        elif self.phase == "await" and now - self.pending_wall >= self.config.lockstep_timeout_s:
+            self._advance_lockstep()
+
+    def _on_pace(self) -> None:
+        if self.phase != "running":
+            return
+        self._apply_latest_commands()
+        if self._at_instant_end_checks():
+            return
+        self._publish_states_due()
+        self._step_world()
+
+    # ------------------------------------------------------------------ start-up
+    def _graph_complete(self) -> bool:
+        names = {f"{ns.rstrip('/')}/{n}" for n, ns in self.get_node_names_and_namespaces()}
+        if any(fqn not in names for fqn in self.config.wait_for_nodes):
+            return False
+        for io in self.io.values():
+            if self.count_publishers(f"{io.ns}/pod_cmd") < 1:
+                return False
+            if self.count_subscribers(f"{io.ns}/state") < self.config.min_state_subscribers:
+                return False
+        return True
+
+    def _check_startup(self, now: float) -> None:
+        if self.ready_wall is None:
+            if self._graph_complete():
+                self.ready_wall = now
+            elif self.config.startup_timeout_s and now - self.start_wall > self.config.startup_timeout_s:
+                self.get_logger().error("the graph did not come up within startup_timeout_s; ending")
+                self._finish("startup timeout")
+            return
+        if now - self.ready_wall < self.config.settle_s:
+            return
+        self.get_logger().info("graph complete; t = 0")
+        self.run_wall0 = time.monotonic()
+        stamp = 0.0
+        for io in self.io.values():
+            io.obstacles_pub.publish(to_ros(ObstacleArray, msgfields.obstacle_array_fields(
+                self.world.obstacles, stamp)))
+        self._publish_clock()
+        self._publish_reports(self.world.reports(), control_instant=True)
+        self._record()
+        if self._pace is not None:
+            self.phase = "running"
+            self._pace.reset()
+        else:
+            self.phase = "stepping"
+            self._advance_lockstep()
+
+    # ------------------------------------------------------------------ the loop
+    def _advance_lockstep(self) -> None:
+        """Resolve the pending commands (matched or timed out), then step until the next instant."""
+        if self.pending:
+            for vid in list(self.pending):
+                io = self.io[vid]
+                cmd = io.latest_cmd
+                if cmd is not None and stamp_nanoseconds(cmd.state_stamp) == self.pending[vid]:
+                    self._apply(io, cmd.delta_cmd_rad, cmd.n_cmd_rps, cmd.safe_stop)
+                    io.cmd_sim_t = self.world.t
+                    del self.pending[vid]
+            if self.pending and time.monotonic() - self.pending_wall < self.config.lockstep_timeout_s:
+                self.phase = "await"
+                return
+            for vid in list(self.pending):
+                io = self.io[vid]
+                io.missed_deadlines += 1
+                self.get_logger().warning(f"{io.ns}: no pod_cmd for the state at t = {self.world.t:.1f} s "
+                                          f"within {self.config.lockstep_timeout_s} s ({io.missed_deadlines} "
+                                          "missed deadlines); keeping the last command",
+                                          throttle_duration_sec=2.0)
+                self._safe_if_silent(io)
+            self.pending.clear()
+            self._step_world()
+        self.phase = "stepping"
+        while self.phase == "stepping":
+            if self._at_instant_end_checks():
+                return
+            if self._publish_states_due():
+                self.pending_wall = time.monotonic()
+                self.phase = "await"
+                return
+            self._step_world()
+
+    def _at_instant_end_checks(self) -> bool:
+        """Goal and end checks of the current instant (as usv_sim.loop); True when the run ended."""
+        t = self.world.t
+        for vid, io in self.io.items():
+            vessel = io.vessel
+            if self.goal_by[vid] is None and vessel.in_goal():
+                self.goal_by[vid] = t
+                self.get_logger().info(f"{vid} reached its goal at t = {t:.1f} s")
+                if vid != self.world.own_id:
+                    vessel.finished = True
+                    vessel.apply_command(0.0, vessel.n_cmd)
+        if self.goal_by[self.world.own_id] is not None:
+            self._finish("goal reached")
+            return True
+        if self.i + 1 >= self.n_max:
+            self._finish("duration reached")
+            return True
+        return False
+
+    def _publish_states_due(self) -> bool:
+        """Publish the state of every vessel due to decide now; True when some are (lockstep waits)."""
+        due = False
+        t = self.world.t
+        for vid, io in self.io.items():
+            if self.i % io.interval_steps:
+                continue
+            vessel = io.vessel
+            fields = own_ship_state_fields(vessel.state, t, vid, vessel.radius_m)
+            io.state_pub.publish(to_ros(OwnShipState, fields))
+            if vessel.finished:
+                continue
+            due = True
+            self.pending[vid] = round(t * _NS)
+        if self._pace is not None:
+            self.pending.clear()
+            return False
+        return due
+
+    def _step_world(self) -> None:
+        reports = self.world.step()
+        self.i += 1
+        self._publish_clock()
+        t = self.world.t
+        at_instant = any(self.i % io.interval_steps == 0 for io in self.io.values())
+        self._publish_reports(reports, control_instant=at_instant)
+        for io in self.io.values():
+            io.odom_pub.publish(to_ros(Odometry, msgfields.odometry_fields(
+                io.vessel.state, t, f"{io.ns.strip('/')}/base_link")))
+        self._record()
+        if self.config.progress_period_s and t + 1e-9 >= self.next_progress:
+            self.next_progress += self.config.progress_period_s
+            wall = time.monotonic() - self.run_wall0
+            own = self.world.own.vessel_state()
+            self.get_logger().info(f"t = {t:.0f} s ({t / wall if wall > 0 else 0:.1f}x real time), own ship "
+                                   f"at east {own.y:.0f} m north {own.x:.0f} m, {own.speed:.1f} m/s")
+
+    def _apply_latest_commands(self) -> None:
+        """Real-time pace: apply each vessel's newest command once; the 3 s rule otherwise."""
+        for io in self.io.values():
+            cmd = io.latest_cmd
+            if io.vessel.finished:
+                continue
+            if cmd is not None:
+                io.latest_cmd = None
+                self._apply(io, cmd.delta_cmd_rad, cmd.n_cmd_rps, cmd.safe_stop)
+                io.cmd_sim_t = self.world.t
+            else:
+                self._safe_if_silent(io)
+
+    def _apply(self, io: _VesselIo, delta: float, n: float, safe: bool) -> None:
+        self.world.apply_command(io.vessel.id, float(delta), float(n))
+        io.commands_applied += 1
+        if io.safe_active:
+            self.get_logger().info(f"{io.ns}: pod_cmd received again; control resumed at t = "
+                                   f"{self.world.t:.1f} s")
+            io.safe_active = False
+        self.log_cmd.append((self.world.t, io.vessel.id, float(delta), float(n), bool(safe)))
+
+    def _safe_if_silent(self, io: _VesselIo) -> None:
+        silent = self.world.t - io.cmd_sim_t
+        if silent + 1e-9 >= self.config.command_timeout_s and not io.safe_active:
+            self.world.apply_command(io.vessel.id, 0.0, 0.0)
+            io.safe_active = True
+            io.safe_stops += 1
+            self.log_cmd.append((self.world.t, io.vessel.id, 0.0, 0.0, True))
+            self.get_logger().warning(f"{io.ns}: no pod_cmd for {silent:.1f} s of sim time: safe command "
+                                      "(n = 0, delta = 0)")
+
+    # ------------------------------------------------------------------ output
+    def _publish_clock(self) -> None:
+        self.clock_pub.publish(to_ros(Clock, msgfields.clock_fields(self.world.t)))
+
+    def _publish_reports(self, reports: list, control_instant: bool) -> None:
+        if not reports and not control_instant:
+            return
+        t = self.world.t
+        for vid, io in self.io.items():
+            others = [r for r in reports if r.id != vid]
+            if others or control_instant:
+                io.reports_pub.publish(to_ros(TargetTrackArray, report_array_fields(others, t)))
+
+    def _record(self) -> None:
+        self.log_t.append(self.world.t)
+        for vid, vessel in self.world.vessels.items():
+            vs = vessel.vessel_state()
+            if isinstance(vessel, PodVessel):
+                row = vessel.state.copy()
+            else:
+                row = np.zeros(dyn.STATE_SIZE)
+                row[dyn.X], row[dyn.Y], row[dyn.PSI], row[dyn.U] = vs.x, vs.y, vs.course, vs.speed
+            self.log_states[vid].append(row)
+            self.log_course[vid].append(vs.course)
+            self.log_speed[vid].append(vs.speed)
+
+    def summary(self, reason: str) -> dict[str, Any]:
+        """The run summary (also the .json beside the run log)."""
+        wall = time.monotonic() - self.run_wall0 if self.run_wall0 else 0.0
+        own = self.world.own_id
+        return {
+            "scenario": self.scenario.name,
+            "end_reason": reason,
+            "sim_time_s": self.world.t,
+            "wall_time_s": wall,
+            "speed_ratio": self.world.t / wall if wall > 0 else None,
+            "reached_goal": self.goal_by.get(own) is not None,
+            "time_to_goal_s": self.goal_by.get(own),
+            "goal_reached_by": self.goal_by,
+            "real_time_factor": self.config.real_time_factor,
+            "vessels": {vid: {"namespace": io.ns, "missed_deadlines": io.missed_deadlines,
+                              "safe_stops": io.safe_stops, "commands_applied": io.commands_applied,
+                              "pod_cmd_dropped": io.gate.dropped}
+                        for vid, io in self.io.items()},
+        }
+
+    def _finish(self, reason: str) -> None:
+        if self.phase == "done":
+            return
+        self.phase = "done"
+        if self._pace is not None:
+            self._pace.cancel()
+        summary = self.summary(reason)
+        self.get_logger().info(f"run ended ({reason}) at t = {self.world.t:.1f} s; "
+                               f"{gate_summary(io.gate for io in self.io.values())}; summary "
+                               f"{json.dumps(summary['vessels'])}")
+        if self.config.log_path:
+            self.write_log(Path(self.config.log_path), summary)
+        self.finished.set_result(reason)
+
+    def write_log(self, path: Path, summary: dict[str, Any]) -> None:
+        """Write the 0.1 s states of every vessel (``.npz``) and the summary (``.json``)."""
+        path.parent.mkdir(parents=True, exist_ok=True)
+        arrays: dict[str, np.ndarray] = {"t": np.asarray(self.log_t)}
+        for vid in self.world.vessels:
+            arrays[f"states/{vid}"] = np.asarray(self.log_states[vid])
+            arrays[f"course/{vid}"] = np.asarray(self.log_course[vid])
+            arrays[f"speed/{vid}"] = np.asarray(self.log_speed[vid])
+        if self.log_cmd:
+            arrays["commands_t"] = np.asarray([c[0] for c in self.log_cmd])
+            arrays["commands"] = np.asarray([[c[2], c[3], float(c[4])] for c in self.log_cmd])
+            arrays["commands_vessel"] = np.asarray([c[1] for c in self.log_cmd])
+        tmp = path.with_name(path.name + ".tmp.npz")
+        np.savez(tmp, **arrays)
+        tmp.replace(path)
+        path.with_suffix(".json").write_text(json.dumps(summary, indent=2) + "\n")
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the sim node until the scenario ends (status 0) or Ctrl-C."""
+    rclpy.init(args=args)
+    node = None
+    status = 0
+    try:
+        node = SimNode()
+        rclpy.spin_until_future_complete(node, node.finished)
+        if node.finished.done() and node.finished.result() == "startup timeout":
+            status = 3
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as exc:  # ScenarioError, bad parameters: one line, no traceback
+        print(f"sim_node: {exc}", flush=True)
+        status = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return status
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
