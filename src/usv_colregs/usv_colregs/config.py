@@ -58,7 +58,10 @@ class ColregsConfig:
         ... or once the speed departs by more than this fraction of the onset speed (0.1).
     early_action_lead_s : float
         Rules 8(a), 16: action is early when it starts at least this long before the CPA [s]
-        (15 s = half of TCPA_min).
+        (15 s = half of TCPA_min) ...
+    max_action_delay_s : float
+        ... or within this time of the risk onset [s] (5 s: five FCS-MPC control intervals), so that a
+        target first seen late is not held against the own ship.
     stand_on_course_tol_deg : float
         Rule 17(a)(i): the stand-on vessel keeps her course within this [deg] (10).
     stand_on_speed_tol_frac : float
@@ -66,7 +69,8 @@ class ColregsConfig:
     in_extremis_range_m : float
         Rule 17(b): in extremis once the centre distance is below this [m] (100 m, 5 s at 20 m/s) ...
     in_extremis_tcpa_s : float
-        ... or once the instantaneous TCPA is below this [s] (10).
+        ... or once 0 < TCPA <= this [s] (10) with |DCPA| < in_extremis_range_m (a close pass is still
+        predicted).
     """
 
     dcpa_max_m: float = 300.0
@@ -83,6 +87,7 @@ class ColregsConfig:
     action_onset_course_deg: float = 5.0
     action_onset_speed_frac: float = 0.1
     early_action_lead_s: float = 15.0
+    max_action_delay_s: float = 5.0
     stand_on_course_tol_deg: float = 10.0
     stand_on_speed_tol_frac: float = 0.2
     in_extremis_range_m: float = 100.0
@@ -100,7 +105,8 @@ class ColregsConfig:
                     "action_speed_frac", "early_action_lead_s")
         non_negative = ("own_radius_m", "near_miss_m", "min_acceptable_m", "action_onset_course_deg",
                         "action_onset_speed_frac", "stand_on_course_tol_deg", "stand_on_speed_tol_frac",
-                        "in_extremis_range_m", "in_extremis_tcpa_s", "head_on_course_tol_deg")
+                        "in_extremis_range_m", "in_extremis_tcpa_s", "head_on_course_tol_deg",
+                        "max_action_delay_s")
         for name in positive:
             if getattr(self, name) <= 0.0:
                 raise ColregsInputError(f"ColregsConfig.{name}: must be > 0, got {getattr(self, name)!r}")

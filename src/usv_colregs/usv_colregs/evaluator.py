@@ -1,0 +1,482 @@
+"""
+COLREGs compliance evaluator: scores a recorded run against Rules 8 and 13-17, with evidence.
+
+Input: a run directory or its ``trajectory.csv`` (:mod:`.trajectory`), or a :class:`Trajectory`. The own
+ship is the first vessel listed unless ``own_id`` is given; every other vessel is a target. Core frame
+NED, radians; reported values in metres, seconds and degrees (courses clockwise from north, course
+changes positive to starboard).
+
+Per target the run is cut into encounters:
+
+* A risk episode is a maximal run of samples at risk by eq. (13) (same classification as the live
+  :class:`~usv_colregs.encounter.EncounterTracker`). Successive episodes belong to one encounter as long
+  as TCPA stays > 0 in the gap (the vessels have not yet passed: the risk only lapsed, e.g. because the
+  give-way vessel's manoeuvre opened the DCPA); the situation and role are those at the first onset.
+* The encounter's window runs from its onset to the next encounter's onset (or the end of the run); its
+  CPA is the sample of minimum centre distance in the window, clearance = distance - both radii.
+* A target never at risk gives one record with situation SF over the whole run (clearance only).
+
+Own manoeuvre, measured from the onset sample to the CPA: the course deviation (unwrapped, + to
+starboard) and the relative speed change from the onset values. The manoeuvre *starts* at the first
+sample where |course deviation| > ``action_onset_course_deg`` or |speed change| > ``action_onset_speed_frac``
+(of the onset speed, floored at 0.5 m/s); it is *readily apparent* when max |course deviation| >=
+``action_course_deg`` (30) or max |speed change| >= ``action_speed_frac`` (50 %); it is *early* when it
+starts at least ``early_action_lead_s`` before the CPA or within ``max_action_delay_s`` of the onset.
+
+Verdicts (``pass`` / ``fail`` / ``n/a``), each with a sentence of evidence:
+
+* Rule 8 (give-way, or a stand-on vessel that acted): readily apparent; for give-way also early.
+* Rule 13 (OT): the overtaking vessel (own or target) keeps clear: min clearance >= ``min_acceptable_m``.
+* Rule 14 (HO): the own ship's first departure is to starboard and she makes none to port before the CPA,
+  and the target is on her port side at the CPA (port-to-port pass).
+* Rule 15 (RCS): the own ship does not cross ahead of the target (does not cross the target's
+  fore-and-aft line forward of it between onset and the end of the window).
+* Rule 16 (give-way): early and readily apparent action, and kept well clear (clearance >=
+  ``min_acceptable_m``).
+* Rule 17 (stand-on): course within ``stand_on_course_tol_deg`` and speed within
+  ``stand_on_speed_tol_frac`` until the CPA; a departure is allowed in extremis (range <=
+  ``in_extremis_range_m``, or 0 < TCPA <= ``in_extremis_tcpa_s`` with |DCPA| < ``in_extremis_range_m``;
+  Rule 17(b)) or when the target had not
+  yet taken any action (Rule 17(a)(ii)); in a crossing the own ship then must not turn to port (17(c)).
+
+Clearance class of the window's minimum clearance: ``collision`` (<= 0), ``near_miss`` (<
+``near_miss_m``), ``below_minimum`` (< ``min_acceptable_m``) or ``acceptable``.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .config import ColregsConfig
+from .encounter import classify_arrays
+from .errors import TrajectoryError
+from .trajectory import Trajectory, VesselTrack, read_trajectory
+from .types import Role, Situation
+
+#: Floor of the onset speed when a speed change is expressed as a fraction [m/s] (a stopped ship).
+MIN_REFERENCE_SPEED_MPS = 0.5
+#: Default radius of vessels not named in ``radii`` [m]: L/2 of the 7.02 m Lanxin USV.
+DEFAULT_RADIUS_M = 3.51
+
+PASS, FAIL, NA = "pass", "fail", "n/a"
+RULES = ("8", "13", "14", "15", "16", "17")
+
+
+@dataclass(frozen=True)
+class RuleVerdict:
+    """Verdict on one rule: ``pass``, ``fail`` or ``n/a``, with a sentence of evidence."""
+
+    rule: str
+    verdict: str
+    evidence: str
+
+    def to_dict(self) -> dict[str, str]:
+        return {"rule": self.rule, "verdict": self.verdict, "evidence": self.evidence}
+
+
+@dataclass(frozen=True)
+class OwnManoeuvre:
+    """The own ship's manoeuvre between risk onset and CPA (course changes + to starboard)."""
+
+    start_t_s: float | None
+    max_course_change_deg: float
+    min_course_change_deg: float
+    max_speed_change_frac: float
+    min_speed_change_frac: float
+
+    @property
+    def largest_course_change_deg(self) -> float:
+        a, b = self.max_course_change_deg, self.min_course_change_deg
+        return a if abs(a) >= abs(b) else b
+
+    @property
+    def largest_speed_change_frac(self) -> float:
+        a, b = self.max_speed_change_frac, self.min_speed_change_frac
+        return a if abs(a) >= abs(b) else b
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"start_t_s": self.start_t_s, "course_change_deg": round(self.largest_course_change_deg, 2),
+                "max_starboard_deg": round(self.max_course_change_deg, 2),
+                "max_port_deg": round(-self.min_course_change_deg, 2),
+                "speed_change_frac": round(self.largest_speed_change_frac, 4)}
+
+
+@dataclass(frozen=True)
+class EncounterVerdict:
+    """
+    One encounter of the own ship with a target and the rule verdicts on it.
+
+    Attributes
+    ----------
+    target_id : str
+    situation, role : Situation, Role
+        At the risk onset (SF / NONE for a target never at risk).
+    onset_t_s : float or None
+        Time of the risk onset [s].
+    dcpa_at_onset_m, tcpa_at_onset_s : float or None
+        Predicted signed DCPA [m] and TCPA [s] at the onset.
+    cpa_t_s, cpa_distance_m, cpa_clearance_m : float
+        Time [s], centre distance [m] and clearance (minus both radii) [m] of the closest approach.
+    clearance_class : str
+        ``collision``, ``near_miss``, ``below_minimum`` or ``acceptable``.
+    manoeuvre : OwnManoeuvre or None
+    verdicts : list of RuleVerdict
+        One per rule of ``RULES``.
+    """
+
+    target_id: str
+    situation: Situation
+    role: Role
+    onset_t_s: float | None
+    dcpa_at_onset_m: float | None
+    tcpa_at_onset_s: float | None
+    cpa_t_s: float
+    cpa_distance_m: float
+    cpa_clearance_m: float
+    clearance_class: str
+    manoeuvre: OwnManoeuvre | None
+    verdicts: list[RuleVerdict] = field(default_factory=list)
+
+    @property
+    def compliant(self) -> bool:
+        """No rule failed and the clearance is acceptable."""
+        return self.clearance_class == "acceptable" and all(v.verdict != FAIL for v in self.verdicts)
+
+    def verdict(self, rule: str) -> RuleVerdict:
+        """The verdict on ``rule`` ("8", "13", ...)."""
+        return next(v for v in self.verdicts if v.rule == rule)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready mapping (one object per encounter for ``usv-cas evaluate --json`` and metrics.json)."""
+
+        def r(x: float | None, nd: int = 3) -> float | None:
+            return None if x is None else round(float(x), nd)
+
+        return {
+            "target_id": self.target_id,
+            "situation": self.situation.name,
+            "role": self.role.name,
+            "onset_t_s": r(self.onset_t_s, 2),
+            "dcpa_at_onset_m": r(self.dcpa_at_onset_m),
+            "tcpa_at_onset_s": r(self.tcpa_at_onset_s),
+            "cpa_t_s": r(self.cpa_t_s, 2),
+            "cpa_distance_m": r(self.cpa_distance_m),
+            "cpa_clearance_m": r(self.cpa_clearance_m),
+            "clearance_class": self.clearance_class,
+            "manoeuvre": None if self.manoeuvre is None else self.manoeuvre.to_dict(),
+            "rules": {v.rule: {"verdict": v.verdict, "evidence": v.evidence} for v in self.verdicts},
+            "compliant": self.compliant,
+        }
+
+
+def clearance_class(clearance_m: float, config: ColregsConfig) -> str:
+    """Class of a clearance [m]: collision, near_miss, below_minimum or acceptable."""
+    if clearance_m <= 0.0:
+        return "collision"
+    if clearance_m < config.near_miss_m:
+        return "near_miss"
+    if clearance_m < config.min_acceptable_m:
+        return "below_minimum"
+    return "acceptable"
+
+
+def _align(own: VesselTrack, other: VesselTrack) -> tuple[np.ndarray, np.ndarray]:
+    """Indices into own and other of their common sample times (to 1 ms)."""
+    a = np.round(own.t * 1000.0).astype(np.int64)
+    b = np.round(other.t * 1000.0).astype(np.int64)
+    _, ia, ib = np.intersect1d(a, b, assume_unique=True, return_indices=True)
+    return ia, ib
+
+
+def _encounter_starts(risk: np.ndarray, tcpa: np.ndarray) -> list[int]:
+    """Onset indices of encounters (see the module docstring: lapses with TCPA > 0 are merged)."""
+    r = risk.astype(np.int8)
+    onsets = np.flatnonzero(np.diff(np.concatenate(([0], r))) == 1)
+    ends = np.flatnonzero(np.diff(np.concatenate((r, [0]))) == -1) + 1  # exclusive
+    starts: list[int] = []
+    prev_end = None
+    for on, end in zip(onsets.tolist(), ends.tolist(), strict=True):
+        if prev_end is not None and (tcpa[prev_end:on] > 0.0).all():
+            prev_end = end
+            continue
+        starts.append(on)
+        prev_end = end
+    return starts
+
+
+def _deviation(course: np.ndarray, speed: np.ndarray, k0: int) -> tuple[np.ndarray, np.ndarray]:
+    """Course deviation [deg, + starboard] and fractional speed change from sample k0 on."""
+    unwrapped = np.unwrap(course[k0:])
+    dcourse = np.degrees(unwrapped - unwrapped[0])
+    ref = max(float(speed[k0]), MIN_REFERENCE_SPEED_MPS)
+    return dcourse, (speed[k0:] - speed[k0]) / ref
+
+
+def _first(mask: np.ndarray) -> int | None:
+    idx = np.flatnonzero(mask)
+    return int(idx[0]) if idx.size else None
+
+
+def _fmt_t(t: float) -> str:
+    return f"t = {t:.1f} s"
+
+
+class _Pair:
+    """Aligned own/target samples with the per-sample assessment."""
+
+    def __init__(self, own: VesselTrack, tgt: VesselTrack, io: np.ndarray, it: np.ndarray,
+                 own_r: float, tgt_r: float, cfg: ColregsConfig):
+        self.t = own.t[io]
+        self.ox, self.oy, self.oc, self.os = own.x[io], own.y[io], own.course[io], own.speed[io]
+        self.tx, self.ty, self.tc, self.ts = tgt.x[it], tgt.y[it], tgt.course[it], tgt.speed[it]
+        self.res = classify_arrays(self.ox, self.oy, self.oc, self.os,
+                                   self.tx, self.ty, self.tc, self.ts, cfg)
+        self.dist = np.hypot(self.tx - self.ox, self.ty - self.oy)
+        self.clear = self.dist - own_r - tgt_r
+
+
+def _evaluate_window(p: _Pair, tid: str, k0: int, k_end: int, cfg: ColregsConfig) -> EncounterVerdict:
+    res = p.res
+    sit = Situation(int(res.geometric_situation[k0]))
+    role = Role(int(res.geometric_role[k0]))
+    k_cpa = k0 + int(np.argmin(p.dist[k0:k_end]))
+    t_cpa = float(p.t[k_cpa])
+    clearance = float(p.clear[k_cpa])
+    cclass = clearance_class(clearance, cfg)
+
+    dcourse, dspeed = _deviation(p.oc[: k_cpa + 1], p.os[: k_cpa + 1], k0)
+    started = ((np.abs(dcourse) > cfg.action_onset_course_deg)
+               | (np.abs(dspeed) > cfg.action_onset_speed_frac))
+    k_start = _first(started)
+    man = OwnManoeuvre(
+        start_t_s=None if k_start is None else float(p.t[k0 + k_start]),
+        max_course_change_deg=float(dcourse.max()), min_course_change_deg=float(dcourse.min()),
+        max_speed_change_frac=float(dspeed.max()), min_speed_change_frac=float(dspeed.min()))
+    max_course = max(abs(man.max_course_change_deg), abs(man.min_course_change_deg))
+    max_speed = max(abs(man.max_speed_change_frac), abs(man.min_speed_change_frac))
+    apparent = max_course >= cfg.action_course_deg or max_speed >= cfg.action_speed_frac
+    lead = None if man.start_t_s is None else t_cpa - man.start_t_s
+    delay = None if man.start_t_s is None else man.start_t_s - float(p.t[k0])
+    early = lead is not None and (lead >= cfg.early_action_lead_s or delay <= cfg.max_action_delay_s)
+    what = (f"course {man.largest_course_change_deg:+.1f} deg, speed "
+            f"{100.0 * man.largest_speed_change_frac:+.0f} %")
+    when = ("no manoeuvre" if man.start_t_s is None
+            else f"manoeuvre from {_fmt_t(man.start_t_s)}, {delay:.1f} s after the onset, {lead:.1f} s "
+                 "before the CPA")
+    give_way = role == Role.GIVE_WAY
+    verdicts: dict[str, RuleVerdict] = {}
+
+    # Rule 8
+    if give_way:
+        ok = apparent and early
+        verdicts["8"] = RuleVerdict("8", PASS if ok else FAIL, (
+            f"{what}; {when} (needs >= {cfg.action_course_deg:g} deg or >= "
+            f"{100 * cfg.action_speed_frac:g} %, started >= {cfg.early_action_lead_s:g} s before the CPA "
+            f"or <= {cfg.max_action_delay_s:g} s after the onset)"))
+    elif man.start_t_s is not None and role == Role.STAND_ON:
+        verdicts["8"] = RuleVerdict("8", PASS if apparent else FAIL,
+                                    f"stand-on vessel acted: {what}; {when}; must be readily apparent")
+    else:
+        verdicts["8"] = RuleVerdict("8", NA, "no action by the own ship required or taken")
+
+    # Rule 13
+    if sit == Situation.OT:
+        overtaker = "own ship" if give_way else f"target {tid}"
+        ok = float(p.clear[k0:k_end].min()) >= cfg.min_acceptable_m
+        verdicts["13"] = RuleVerdict("13", PASS if ok else FAIL, (
+            f"overtaking vessel ({overtaker}) kept {float(p.clear[k0:k_end].min()):.1f} m clear "
+            f"(minimum acceptable {cfg.min_acceptable_m:g} m)"))
+    else:
+        verdicts["13"] = RuleVerdict("13", NA, "not an overtaking situation")
+
+    # Rule 14
+    if sit == Situation.HO:
+        port_first = (k_start is not None and dcourse[k_start] < 0.0)
+        port_any = float(dcourse.min()) < -cfg.action_onset_course_deg
+        beta_cpa = float(res.bearing[k_cpa])
+        port_to_port = math.pi < beta_cpa < 2 * math.pi
+        reasons = []
+        if k_start is None or abs(man.max_course_change_deg) <= cfg.action_onset_course_deg:
+            reasons.append("no alteration to starboard")
+        if port_first or port_any:
+            reasons.append(f"altered to port ({-man.min_course_change_deg:.1f} deg)")
+        if not port_to_port:
+            reasons.append("target on the own starboard side at the CPA (bearing "
+                           f"{math.degrees(beta_cpa):.0f} deg)")
+        ev = (f"max starboard alteration {man.max_course_change_deg:.1f} deg, max port "
+              f"{-man.min_course_change_deg:.1f} deg; bearing of the target at the CPA "
+              f"{math.degrees(beta_cpa):.0f} deg ({'port' if port_to_port else 'starboard'} side)")
+        verdicts["14"] = RuleVerdict("14", FAIL if reasons else PASS, ev + ("; " + "; ".join(reasons)
+                                                                            if reasons else ""))
+    else:
+        verdicts["14"] = RuleVerdict("14", NA, "not a head-on situation")
+
+    # Rule 15
+    if sit == Situation.RCS:
+        # own position in the target's frame: along its bow, lateral to its starboard
+        dx, dy = p.ox[k0:k_end] - p.tx[k0:k_end], p.oy[k0:k_end] - p.ty[k0:k_end]
+        c, s = np.cos(p.tc[k0:k_end]), np.sin(p.tc[k0:k_end])
+        along, lateral = dx * c + dy * s, -dx * s + dy * c
+        flips = np.flatnonzero(np.sign(lateral[1:]) * np.sign(lateral[:-1]) < 0.0)
+        if flips.size == 0:
+            verdicts["15"] = RuleVerdict("15", PASS, f"own ship did not cross the track of {tid} before "
+                                         f"{_fmt_t(float(p.t[k_end - 1]))}")
+        else:
+            i = int(flips[0])
+            a = 0.5 * (along[i] + along[i + 1])
+            ahead = a > 0.0
+            verdicts["15"] = RuleVerdict("15", FAIL if ahead else PASS, (
+                f"own ship crossed the fore-and-aft line of {tid} {abs(a):.0f} m "
+                f"{'ahead of' if ahead else 'astern of'} it at {_fmt_t(float(p.t[k0 + i + 1]))}"))
+    else:
+        verdicts["15"] = RuleVerdict("15", NA, "not a crossing with the own ship giving way")
+
+    # Rule 16
+    if give_way:
+        well_clear = clearance >= cfg.min_acceptable_m
+        ok = apparent and early and well_clear
+        verdicts["16"] = RuleVerdict("16", PASS if ok else FAIL, (
+            f"{what}; {when}; clearance at the CPA {clearance:.1f} m (keep well clear: >= "
+            f"{cfg.min_acceptable_m:g} m)"))
+    else:
+        verdicts["16"] = RuleVerdict("16", NA, "own ship is not the give-way vessel")
+
+    # Rule 17
+    if role == Role.STAND_ON:
+        departed = ((np.abs(dcourse) > cfg.stand_on_course_tol_deg)
+                    | (np.abs(dspeed) > cfg.stand_on_speed_tol_frac))
+        k_dep = _first(departed)
+        if k_dep is None:
+            verdicts["17"] = RuleVerdict("17", PASS, (
+                f"kept course within {max_course:.1f} deg and speed within {100 * max_speed:.0f} % until "
+                f"the CPA ({_fmt_t(t_cpa)})"))
+        else:
+            k = k0 + k_dep
+            rng_k, tcpa_k, dcpa_k = float(p.dist[k]), float(res.tcpa[k]), float(res.dcpa[k])
+            extremis = rng_k <= cfg.in_extremis_range_m or (
+                0.0 < tcpa_k <= cfg.in_extremis_tcpa_s and abs(dcpa_k) < cfg.in_extremis_range_m)
+            tc_dev, ts_dev = _deviation(p.tc[: k + 1], p.ts[: k + 1], k0)
+            target_acted = bool(((np.abs(tc_dev) > cfg.action_onset_course_deg)
+                                 | (np.abs(ts_dev) > cfg.action_onset_speed_frac)).any())
+            to_port = float(dcourse[k_dep]) < 0.0
+            head = (f"departed at {_fmt_t(float(p.t[k]))} (course {dcourse[k_dep]:+.1f} deg, speed "
+                    f"{100 * dspeed[k_dep]:+.0f} %), range {rng_k:.0f} m, TCPA {tcpa_k:.1f} s, DCPA "
+                    f"{dcpa_k:.0f} m")
+            if sit == Situation.LCS and to_port and not extremis:
+                verdicts["17"] = RuleVerdict("17", FAIL, head + "; altered to port for a vessel on the own "
+                                             "port side (Rule 17(c))")
+            elif extremis:
+                verdicts["17"] = RuleVerdict("17", PASS, head + "; in extremis (Rule 17(b))")
+            elif not target_acted:
+                verdicts["17"] = RuleVerdict("17", PASS,
+                                             head + f"; {tid} had taken no action (Rule 17(a)(ii))")
+            else:
+                verdicts["17"] = RuleVerdict("17", FAIL,
+                                             head + f"; before in extremis while {tid} was acting")
+    else:
+        verdicts["17"] = RuleVerdict("17", NA, "own ship is not the stand-on vessel")
+
+    return EncounterVerdict(
+        target_id=tid, situation=sit, role=role, onset_t_s=float(p.t[k0]),
+        dcpa_at_onset_m=float(res.dcpa[k0]), tcpa_at_onset_s=float(res.tcpa[k0]), cpa_t_s=t_cpa,
+        cpa_distance_m=float(p.dist[k_cpa]), cpa_clearance_m=clearance, clearance_class=cclass,
+        manoeuvre=man, verdicts=[verdicts[r] for r in RULES])
+
+
+def _load(path_or_table: str | Path | Trajectory) -> Trajectory:
+    if isinstance(path_or_table, Trajectory):
+        return path_or_table
+    p = Path(path_or_table)
+    if p.suffix == ".mcap" or (p.is_dir() and not (p / "trajectory.csv").exists()
+                               and (p / "run.mcap").exists()):
+        from .bag_reader import read_bag_trajectory  # lazy: needs usv_bringup (rosbags)
+
+        return read_bag_trajectory(p)
+    return read_trajectory(p)
+
+
+def evaluate_trajectory(path_or_table: str | Path | Trajectory, own_id: str | None = None,
+                        config: ColregsConfig | None = None,
+                        radii: Mapping[str, float] | None = None) -> list[EncounterVerdict]:
+    """
+    Score a recorded run against Rules 8, 13-17 and the clearance classes (module docstring).
+
+    Parameters
+    ----------
+    path_or_table : str, Path or Trajectory
+        A run directory, its ``trajectory.csv``, a ``.mcap`` bag, or a :class:`Trajectory`.
+    own_id : str, optional
+        Id of the own ship; default the first vessel listed.
+    config : ColregsConfig, optional
+        Thresholds; ``config.own_radius_m`` is the own radius.
+    radii : mapping, optional
+        Radius [m] per target id (trajectory.csv has no radius column); default 3.51 m.
+
+    Returns
+    -------
+    list of EncounterVerdict
+        Ordered by target (file order), then time.
+
+    Raises
+    ------
+    TrajectoryError
+        Unreadable input, unknown ``own_id``, bad radii, or no common sample times.
+    """
+    cfg = config or ColregsConfig()
+    traj = _load(path_or_table)
+    ids = traj.vessel_ids
+    own_id = ids[0] if own_id is None else own_id
+    if own_id not in traj.tracks:
+        raise TrajectoryError(f"{traj.source}: own ship {own_id!r} not in the trajectory (vessels: "
+                              f"{', '.join(ids)})")
+    radii = dict(radii or {})
+    for vid, r in radii.items():
+        if not isinstance(r, (int, float)) or isinstance(r, bool) or not math.isfinite(r) or r < 0.0:
+            raise TrajectoryError(f"radii[{vid!r}]: must be a finite radius >= 0 m, got {r!r}")
+    own = traj.tracks[own_id]
+    out: list[EncounterVerdict] = []
+    for tid in ids:
+        if tid == own_id:
+            continue
+        tgt = traj.tracks[tid]
+        io, it = _align(own, tgt)
+        if io.size == 0:
+            raise TrajectoryError(f"{traj.source}: vessels {own_id!r} and {tid!r} share no sample times")
+        pair = _Pair(own, tgt, io, it, cfg.own_radius_m, float(radii.get(tid, DEFAULT_RADIUS_M)), cfg)
+        starts = _encounter_starts(pair.res.risk, pair.res.tcpa)
+        if not starts:
+            k = int(np.argmin(pair.dist))
+            clr = float(pair.clear[k])
+            out.append(EncounterVerdict(
+                target_id=tid, situation=Situation.SF, role=Role.NONE, onset_t_s=None, dcpa_at_onset_m=None,
+                tcpa_at_onset_s=None, cpa_t_s=float(pair.t[k]), cpa_distance_m=float(pair.dist[k]),
+                cpa_clearance_m=clr, clearance_class=clearance_class(clr, cfg), manoeuvre=None,
+                verdicts=[RuleVerdict(r, NA, "never at risk by eq. (13)") for r in RULES]))
+            continue
+        bounds = [*starts, pair.t.size]
+        for k0, k_end in itertools.pairwise(bounds):
+            out.append(_evaluate_window(pair, tid, k0, k_end, cfg))
+    return out
+
+
+def format_table(verdicts: list[EncounterVerdict]) -> str:
+    """A readable fixed-width table of the verdicts, one line per encounter plus failed evidence."""
+    head = (f"{'target':<10} {'sit':<4} {'role':<9} {'onset_s':>8} {'cpa_s':>7} {'cpa_m':>8} {'clear_m':>8} "
+            f"{'clearance':<13} " + " ".join(f"R{r:<4}" for r in RULES))
+    lines = [head, "-" * len(head)]
+    for v in verdicts:
+        onset = "-" if v.onset_t_s is None else f"{v.onset_t_s:.1f}"
+        marks = " ".join(f"{v.verdict(r).verdict:<5}" for r in RULES)
+        lines.append(f"{v.target_id:<10} {v.situation.name:<4} {v.role.name.lower():<9} {onset:>8} "
+                     f"{v.cpa_t_s:>7.1f} {v.cpa_distance_m:>8.1f} {v.cpa_clearance_m:>8.1f} "
+                     f"{v.clearance_class:<13} {marks}")
+        for rv in v.verdicts:
+            if rv.verdict == FAIL:
+                lines.append(f"    Rule {rv.rule} fails: {rv.evidence}")
+    return "\n".join(lines)
