@@ -42,7 +42,7 @@ def scenarios_command(args: argparse.Namespace) -> int:
 
     for name, path in bundled_scenarios().items():
         try:
-            desc = load_scenario(path).description.split(". ")[0]
+            desc = load_scenario(path).description.split(": ")[0]
         except ScenarioError as exc:
             desc = f"(invalid: {exc})"
         print(f"{name:28s} {desc}")
@@ -83,6 +83,12 @@ def run_command(args: argparse.Namespace) -> int:
         print(f"  {label:24s} max {row['max']}  min {row['min']}  average {row['average']}")
     for enc in metrics.get("encounters", []):
         print(f"  encounter {_encounter_line(enc)}")
+    for vid, coop in metrics.get("cooperative", {}).items():
+        goal_txt = f"goal at {coop['time_to_goal_s']:.1f} s" if coop["reached_goal"] else "goal NOT reached"
+        print(f"  cooperative {vid}: collision {'YES' if coop['collision'] else 'no'}, {goal_txt}, "
+              f"min clearance {coop['min_clearance_m']['all']} m")
+        for enc in coop.get("encounters", []):
+            print(f"    {vid} encounter {_encounter_line(enc)}")
     run = metrics["run"]
     print(f"ran {run['sim_time_s']} s of simulated time in {run['wall_time_s']} s: {run['speed_ratio']}x "
           f"real time (outputs written in {result['output_time_s']:.2f} s) -> {out}")
@@ -93,13 +99,12 @@ def run_command(args: argparse.Namespace) -> int:
 
 
 def _encounter_line(enc: dict[str, Any]) -> str:
-    keys = ("target_id", "vessel", "id")
-    who = next((enc[k] for k in keys if k in enc), "?")
-    parts = [str(who)]
-    for k in ("situation", "role", "cpa_distance_m", "cpa_time_s", "verdict", "passed"):
-        if k in enc:
-            parts.append(f"{k} {enc[k]}")
-    return ", ".join(parts)
+    rules = enc.get("rules", {})
+    verdicts = " ".join(f"R{rule}:{v['verdict']}" for rule, v in rules.items() if v["verdict"] != "n/a")
+    onset = enc.get("onset_t_s")
+    return (f"{enc.get('target_id', '?')}: {enc.get('situation', '?')} {enc.get('role', '?')}"
+            f"{'' if onset is None else f' from {onset:.0f} s'}, CPA {enc.get('cpa_clearance_m')} m clear at "
+            f"{enc.get('cpa_t_s')} s, {enc.get('clearance_class')}; {verdicts or 'no rule applies'}")
 
 
 def execute(scenario: Any, out: Path, *, bag: bool = True, report: bool = True,
@@ -118,8 +123,10 @@ def execute(scenario: Any, out: Path, *, bag: bool = True, report: bool = True,
     log = run_scenario(scenario, progress=progress)
     t0 = time.perf_counter()
     csv = write_trajectory(log, out / "trajectory.csv")
-    encounters = evaluate_encounters(csv, scenario.own.id)
-    metrics = compute_metrics(log, encounters)
+    encounters = {vid: evaluate_encounters(csv, log, vid) for vid in log.agents}
+    metrics = compute_metrics(log, encounters[scenario.own.id])
+    for vid, coop in metrics["cooperative"].items():
+        coop["encounters"] = encounters.get(vid, [])
     write_metrics(metrics, out / "metrics.json")
     if bag:
         from .recording import write_bag
@@ -132,10 +139,16 @@ def execute(scenario: Any, out: Path, *, bag: bool = True, report: bool = True,
     return {"log": log, "metrics": metrics, "output_time_s": time.perf_counter() - t0}
 
 
-def evaluate_encounters(trajectory_csv: Path, own_id: str) -> list[dict[str, Any]]:
-    """The usv_colregs evaluator's verdicts per vessel (``[]`` when the evaluator is not installed)."""
-    try:
-        from usv_colregs.evaluator import evaluate_trajectory
-    except ImportError:
-        return []
-    return [v.to_dict() for v in evaluate_trajectory(trajectory_csv, own_id=own_id)]
+def evaluate_encounters(trajectory_csv: Path, log: Any, own_id: str) -> list[dict[str, Any]]:
+    """
+    The usv_colregs evaluator's verdicts for ``own_id`` against every other vessel of the run.
+
+    Uses that vessel's own COLREGs configuration (thresholds, own radius) and every vessel's radius.
+    """
+    from usv_colregs.evaluator import evaluate_trajectory
+
+    radii = {v.id: v.radius_m for v in log.vessels.values()}
+    agent = log.agents.get(own_id)
+    config = agent.config.colregs if agent is not None else None
+    return [v.to_dict() for v in evaluate_trajectory(trajectory_csv, own_id=own_id, config=config,
+                                                     radii=radii)]

@@ -124,6 +124,7 @@ def make_agents(scenario: Scenario, world: World) -> dict[str, CasAgent]:
         config = build_cas_config(spec.cas, f"{scenario.source}: {spec.id}.cas", vessel.params)
         assert spec.goal is not None
         agents[spec.id] = CasAgent(spec.id, vessel.params, config, spec.goal)
+        agents[spec.id].warm_up(vessel.state, world.obstacles)
     return agents
 
 
@@ -136,9 +137,11 @@ class ProgressLine:
         self.name = name
         self._start = time.perf_counter()
         self._last = -1.0
+        # On a terminal the line is redrawn in place; into a file or pipe only the final state is written.
+        self._live = bool(stream is not None and getattr(stream, "isatty", lambda: False)())
 
     def update(self, t: float, force: bool = False) -> None:
-        if self.stream is None:
+        if self.stream is None or not (self._live or force):
             return
         now = time.perf_counter()
         if not force and now - self._last < 0.2:
@@ -146,7 +149,9 @@ class ProgressLine:
         self._last = now
         wall = now - self._start
         ratio = f"{t / wall:6.0f}x" if wall > 0 else "     -"
-        self.stream.write(f"\r{self.name}: t = {t:6.1f} s of {self.duration_s:.0f} s  ({ratio} real time)")
+        start = "\r" if self._live else ""
+        self.stream.write(f"{start}{self.name}: t = {t:6.1f} s of {self.duration_s:.0f} s  "
+                          f"({ratio} real time)")
         self.stream.flush()
 
     def done(self) -> None:

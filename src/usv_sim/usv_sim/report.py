@@ -99,9 +99,17 @@ def write_report(log: RunLog, metrics: dict[str, Any], path: str | Path) -> Path
     if steps:
         path_ne = np.asarray(steps[-1].decision.predicted_path)
         ax.plot(path_ne[:, 1], path_ne[:, 0], "-", color="limegreen", lw=1.2, label="predicted path (last)")
-    xs = np.concatenate([v.y for v in log.vessels.values()] + [[goal.y]])
-    ys = np.concatenate([v.x for v in log.vessels.values()] + [[goal.x]])
-    pad = 60.0
+    # The map frames the own ship's track, its goal, the obstacles and the cooperative vessels; the
+    # constant-velocity vessels' long straight tracks are clipped at its edge.
+    xs = [own.y, [goal.y]] + [v.y for v in others if v.behavior == "cas"]
+    ys = [own.x, [goal.x]] + [v.x for v in others if v.behavior == "cas"]
+    for ob in scn.obstacles:
+        bx, by, br = ob.bounding_circle
+        xs.append([by - min(br, 80.0), by + min(br, 80.0)])
+        ys.append([bx - min(br, 80.0), bx + min(br, 80.0)])
+    xs = np.concatenate(xs)
+    ys = np.concatenate(ys)
+    pad = 80.0
     ax.set_xlim(xs.min() - pad, xs.max() + pad)
     ax.set_ylim(ys.min() - pad, ys.max() + pad)
     ax.set_xlabel("east [m]")

@@ -271,6 +271,13 @@ class CasAgent:
         self.assessor = EncounterTracker(self.config.colregs)
         self.controller = FcsMpc(self.config.mpc, self.model)
 
+    def warm_up(self, state: np.ndarray, obstacles: Sequence[ObstacleSpec]) -> None:
+        """
+        Make one throw-away decision so that compiling or loading the kernels is not timed as the
+        first decision's computation time (the controller keeps no state between decisions).
+        """
+        self.controller.step(state, 0.0, [], obstacles, goal=(self.goal.x, self.goal.y), encounters=[])
+
     def decide(self, t: float, state: np.ndarray, own: VesselState, obstacles: Sequence[ObstacleSpec]
                ) -> AgentStep:
         """Assess the tracked targets and choose (delta, n) for the next control interval."""
