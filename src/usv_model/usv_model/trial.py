@@ -41,7 +41,7 @@ def _format_rows(rows: Sequence[int], limit: int = 8) -> str:
     rows = list(rows)
     text = ", ".join(str(r) for r in rows[:limit])
     if len(rows) > limit:
-        text += f", ... ({len(rows)} rows)"
+        text += f", ... ({len(rows)} in all)"
     return text
 
 
@@ -194,11 +194,12 @@ _FIELDS = ("t", "x", "y", "psi", "u", "v", "r", "delta", "delta_cmd", "n")
 
 
 def validate_columns(data: np.ndarray, source: str, min_samples: int = MIN_SAMPLES,
-                     first_row: int = 1) -> None:
+                     first_row: int = 1, rows_word: str = "samples") -> None:
     """
     Check a trial array of shape (samples, 10); raise :class:`TrialDataError` naming column and rows.
 
-    Rows are counted from ``first_row`` (for a CSV file, line 2 is the first data row).
+    Rows are counted from ``first_row`` and called ``rows_word`` (a CSV file names its lines: line 2 is
+    the first data row; a bag names samples counted from 1).
     """
     if data.shape[0] < min_samples:
         raise TrialDataError(
@@ -207,12 +208,14 @@ def validate_columns(data: np.ndarray, source: str, min_samples: int = MIN_SAMPL
         bad = np.flatnonzero(~np.isfinite(data[:, j]))
         if bad.size:
             raise TrialDataError(
-                f"{source}: column {name!r} is NaN or not finite in rows {_format_rows(bad + first_row)}")
+                f"{source}: column {name!r} is NaN or not finite in {rows_word} "
+                f"{_format_rows(bad + first_row)}")
     dt = np.diff(data[:, 0])
     bad = np.flatnonzero(dt <= 0.0)
     if bad.size:
         raise TrialDataError(
-            f"{source}: column 't_s' is not strictly increasing at rows {_format_rows(bad + 1 + first_row)}")
+            f"{source}: column 't_s' is not strictly increasing at {rows_word} "
+            f"{_format_rows(bad + 1 + first_row)}")
 
 
 def read_csv(path: str | Path, min_samples: int = MIN_SAMPLES) -> Trial:
@@ -259,7 +262,7 @@ def read_csv(path: str | Path, min_samples: int = MIN_SAMPLES) -> Trial:
     except UnicodeDecodeError as exc:
         raise TrialDataError(f"{path}: not a text CSV file: {exc}") from exc
     data = np.array(rows, dtype=np.float64).reshape(-1, len(TRIAL_COLUMNS))
-    validate_columns(data, str(path), min_samples=min_samples, first_row=2)
+    validate_columns(data, str(path), min_samples=min_samples, first_row=2, rows_word="lines")
     return Trial.from_array(data, source=str(path))
 
 
