@@ -416,7 +416,8 @@ def evaluate_trajectory(path_or_table: str | Path | Trajectory, own_id: str | No
     config : ColregsConfig, optional
         Thresholds; ``config.own_radius_m`` is the own radius.
     radii : mapping, optional
-        Radius [m] per target id (trajectory.csv has no radius column); default 3.51 m.
+        Radius [m] per target id (trajectory.csv has no radius column; a bag's radii are used unless
+        given here); default 3.51 m.
 
     Returns
     -------
@@ -435,7 +436,7 @@ def evaluate_trajectory(path_or_table: str | Path | Trajectory, own_id: str | No
     if own_id not in traj.tracks:
         raise TrajectoryError(f"{traj.source}: own ship {own_id!r} not in the trajectory (vessels: "
                               f"{', '.join(ids)})")
-    radii = dict(radii or {})
+    radii = {**traj.radii, **(radii or {})}
     for vid, r in radii.items():
         if not isinstance(r, (int, float)) or isinstance(r, bool) or not math.isfinite(r) or r < 0.0:
             raise TrajectoryError(f"radii[{vid!r}]: must be a finite radius >= 0 m, got {r!r}")

@@ -12,7 +12,7 @@ from __future__ import annotations
 import csv
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -50,10 +50,14 @@ class VesselTrack:
 
 @dataclass(frozen=True)
 class Trajectory:
-    """Tracks of every vessel of a run, in the order the file first lists them; ``source`` names the file."""
+    """
+    Tracks of every vessel of a run, in the order the file first lists them; ``source`` names the file,
+    ``radii`` holds radii [m] the source knows (a bag has them, trajectory.csv has not).
+    """
 
     tracks: dict[str, VesselTrack]
     source: str = "<memory>"
+    radii: dict[str, float] = field(default_factory=dict)
 
     @property
     def vessel_ids(self) -> list[str]:
