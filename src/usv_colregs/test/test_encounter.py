@@ -233,7 +233,8 @@ def test_tracker_keeps_head_on_while_target_turns_into_a_crossing():
         t += 0.5
     at_risk = [s for s in seen if s is not None]
     assert len(at_risk) > 20 and set(at_risk) == {HO}
-    assert fresh[0] == HO and RCS in fresh  # the stateless classification does change
+    # the stateless classification does change while the risk lasts
+    assert fresh[0] == HO and any(f == RCS and s is not None for f, s in zip(fresh, seen, strict=True))
 
 
 def test_tracker_reclassifies_after_the_risk_clears():

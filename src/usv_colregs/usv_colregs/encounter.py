@@ -39,6 +39,17 @@ Definition, evaluated in this order (the first branch that holds decides):
    starboard or both to port): Rule 15 would make both keep out of the way (or neither), which is not a
    crossing but a doubtful meeting; "in doubt ... assume that it does exist", so both alter to starboard.
 
+The same definition read region by region (where T lies from O; "T's R3" means O lies in R3 as seen
+from T):
+
+* T in R1: HO if O is in T's R1 on a nearly reciprocal course; OT give-way if O is in T's R3 and faster;
+  else RCS / LCS by the sides (a vessel crossing ahead from starboard / from port), HO if both sides agree.
+* T in R2: OT give-way if O is in T's R3 and faster; RCS if O is on T's port side (or on its line);
+  HO if O is on T's starboard side too (a starboard-to-starboard meeting).
+* T in R3: OT stand-on if T is faster; otherwise (a slower T closing from abaft the beam) by the sides.
+* T in R4: OT give-way if O is in T's R3 and faster; LCS if O is on T's starboard side (or on its line);
+  HO if O is on T's port side too (a port-to-port meeting).
+
 Boundaries: the sector tests are inclusive on the side Rule 14(c) and 13(c) name for doubt (an R1
 boundary counts as head sector, an R3 boundary as astern, |psi_TO - 180| equal to the tolerance as
 reciprocal), and every angle test has a slack of ``ANGLE_EPS_RAD`` (1e-9 rad) so that a geometry built on

@@ -30,7 +30,8 @@ Verdicts (``pass`` / ``fail`` / ``n/a``), each with a sentence of evidence:
 * Rule 14 (HO): the own ship's first departure is to starboard and she makes none to port before the CPA,
   and the target is on her port side at the CPA (port-to-port pass).
 * Rule 15 (RCS): the own ship does not cross ahead of the target (does not cross the target's
-  fore-and-aft line forward of it between onset and the end of the window).
+  fore-and-aft line forward of it between the onset and ``RULE15_AFTER_S`` after the later of the CPA
+  and the last risky sample).
 * Rule 16 (give-way): early and readily apparent action, and kept well clear (clearance >=
   ``min_acceptable_m``).
 * Rule 17 (stand-on): course within ``stand_on_course_tol_deg`` and speed within
@@ -63,6 +64,10 @@ from .types import Role, Situation
 MIN_REFERENCE_SPEED_MPS = 0.5
 #: Default radius of vessels not named in ``radii`` [m]: L/2 of the 7.02 m Lanxin USV.
 DEFAULT_RADIUS_M = 3.51
+
+#: Rule 15 looks for the own ship crossing the target's fore-and-aft line until this long [s] after the
+#: later of the CPA and the last risky sample (a crossing astern happens around the CPA).
+RULE15_AFTER_S = 10.0
 
 PASS, FAIL, NA = "pass", "fail", "n/a"
 RULES = ("8", "13", "14", "15", "16", "17")
@@ -319,14 +324,19 @@ def _evaluate_window(p: _Pair, tid: str, k0: int, k_end: int, cfg: ColregsConfig
 
     # Rule 15
     if sit == Situation.RCS:
-        # own position in the target's frame: along its bow, lateral to its starboard
-        dx, dy = p.ox[k0:k_end] - p.tx[k0:k_end], p.oy[k0:k_end] - p.ty[k0:k_end]
-        c, s = np.cos(p.tc[k0:k_end]), np.sin(p.tc[k0:k_end])
+        # own position in the target's frame: along its bow, lateral to its starboard; looked at from
+        # the onset until RULE15_AFTER_S after the later of the CPA and the last risky sample
+        risky = np.flatnonzero(res.risk[k0:k_end])
+        k_last = max(k_cpa, k0 + int(risky[-1]) if risky.size else k0)
+        k_stop = k0 + int(np.searchsorted(p.t[k0:k_end], p.t[k_last] + RULE15_AFTER_S, side="right"))
+        dx, dy = p.ox[k0:k_stop] - p.tx[k0:k_stop], p.oy[k0:k_stop] - p.ty[k0:k_stop]
+        c, s = np.cos(p.tc[k0:k_stop]), np.sin(p.tc[k0:k_stop])
         along, lateral = dx * c + dy * s, -dx * s + dy * c
-        flips = np.flatnonzero(np.sign(lateral[1:]) * np.sign(lateral[:-1]) < 0.0)
+        side = np.where(lateral >= 0.0, 1, -1)
+        flips = np.flatnonzero(side[1:] != side[:-1])
         if flips.size == 0:
             verdicts["15"] = RuleVerdict("15", PASS, f"own ship did not cross the track of {tid} before "
-                                         f"{_fmt_t(float(p.t[k_end - 1]))}")
+                                         f"{_fmt_t(float(p.t[k_stop - 1]))}")
         else:
             i = int(flips[0])
             a = 0.5 * (along[i] + along[i + 1])
