@@ -43,7 +43,11 @@ class FcsMpcConfig:
     control_interval_s : float
         Control update interval Delta t, eq. (14) [s] (1).
     integration_step_s : float
-        Step of the model integration over the prediction [s]; must divide the prediction time.
+        RK4 step of the model integration over the prediction [s]; must divide the prediction time.
+        0.25 s: over the control set from rest, 5 and 11 m/s and propulsion angles 0, 25 and -30 deg,
+        the end-point position after 15 s differs from RK4 at 0.01 s by at most 0.04 m (0.12 m at
+        0.3 s; RK4 becomes unstable on the gear's -7.6 rad/s pole above ~0.36 s); the issue allows
+        0.5 m. ``test_config`` checks the bound.
     safety_sample_s : float
         Interval between the predicted positions at which obstacle clearance is evaluated; between two
         samples the own ship and each target move on straight lines and the exact minimum of the
@@ -52,6 +56,13 @@ class FcsMpcConfig:
         Distance range d_r of eq. (18): obstacles farther than this do not enter do_i [m] (200).
     d_max_m : float
         d_max of eq. (18), the safety value when no obstacle is within d_r [m] (= d_r).
+    safety_lookahead_m : float
+        Length of the look-ahead ray along the predicted end course whose clearance to the static
+        obstacles also bounds do_i (not eq. 19) [m] (= d_r; 0 gives the literal eq. 18, see the
+        controller docstring for why the default is not 0).
+    stand_on_extremis_tcpa_s : float
+        A target in which the own ship stands on (LCS, being overtaken; Rule 17) enters f2 only in
+        extremis: when 0 < TCPA <= this [s] (= t_p: the target's CPA is inside the prediction).
     weights : tuple of 5 float
         (alpha, beta, gamma, lambda, zeta) of eq. (24) (1.0, 2.0, 1.0, 0.5, 0.25).
     own_radius_m : float
@@ -69,10 +80,12 @@ class FcsMpcConfig:
     n_max_rps: float = 4000.0 / 60.0
     prediction_time_s: float = 15.0
     control_interval_s: float = 1.0
-    integration_step_s: float = 0.1
+    integration_step_s: float = 0.25
     safety_sample_s: float = 0.5
     distance_range_m: float = 200.0
     d_max_m: float = 200.0
+    safety_lookahead_m: float = 200.0
+    stand_on_extremis_tcpa_s: float = 15.0
     weights: tuple[float, float, float, float, float] = (1.0, 2.0, 1.0, 0.5, 0.25)
     own_radius_m: float = LANXIN_LENGTH_M / 2.0
     dcpa_max_m: float = 300.0
@@ -106,8 +119,9 @@ class FcsMpcConfig:
                 object.__setattr__(self, "weights", ws)
                 continue
             value = _number(value, f.name)
-            if value <= 0.0:
-                raise ConfigError(f"CAS parameter {f.name!r} must be > 0, got {value!r}")
+            if value < 0.0 or (value == 0.0 and f.name not in _MAY_BE_ZERO):
+                bound = ">= 0" if f.name in _MAY_BE_ZERO else "> 0"
+                raise ConfigError(f"CAS parameter {f.name!r} must be {bound}, got {value!r}")
             object.__setattr__(self, f.name, value)
         if self.delta_max_rad > math.radians(90.0):
             raise ConfigError(f"CAS parameter 'delta_max_rad' must be <= pi/2, got {self.delta_max_rad!r}")
@@ -176,6 +190,8 @@ class FcsMpcConfig:
             raise ConfigError(f"{source}: {exc}") from None
 
 
+#: Fields for which 0 is meaningful (it switches the feature off).
+_MAY_BE_ZERO = frozenset({"safety_lookahead_m", "stand_on_extremis_tcpa_s", "own_radius_m"})
 _DEG = math.pi / 180.0
 _ALIASES: dict[str, tuple[str, float]] = {
     "delta_rate_deg_s": ("delta_rate_radps", _DEG),

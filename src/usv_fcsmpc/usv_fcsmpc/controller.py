@@ -62,8 +62,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from usv_colregs.types import Encounter, Situation, VesselState
-from usv_model.dynamics import DELTA_R, PSI, STATE_SIZE, Disturbance, N, U, V, X, Y, simulate_held_batch
+from usv_colregs.types import Encounter, Role, Situation, VesselState
+from usv_model.dynamics import (
+    DELTA_R,
+    PSI,
+    STATE_SIZE,
+    Disturbance,
+    N,
+    U,
+    V,
+    X,
+    Y,
+    predict_held_samples,
+    simulate_held_batch,
+)
 from usv_model.params import ModelParams
 
 from .config import FcsMpcConfig
@@ -189,44 +201,78 @@ class FcsMpc:
                             cfg.prediction_steps, self._p, int(self.disturbance), out)
         return out
 
+    def predict_samples(self, state: np.ndarray, t: float, delta: np.ndarray, n: np.ndarray
+                        ) -> tuple[np.ndarray, np.ndarray]:
+        """
+        Predicted positions every ``safety_sample_s`` and end states of held candidates.
+
+        Returns
+        -------
+        pos : ndarray, shape (c, m + 1, 2)
+            (north, east) at ``t + j safety_sample_s`` [m].
+        end : ndarray, shape (c, 10)
+            Full states at ``t + prediction_time_s``.
+        """
+        cfg = self.config
+        steps, stride = cfg.prediction_steps, cfg.safety_stride
+        c = delta.shape[0]
+        pos = np.empty((c, steps // stride + 1, 2))
+        end = np.empty((c, STATE_SIZE))
+        predict_held_samples(state, np.ascontiguousarray(delta, dtype=np.float64),
+                             np.ascontiguousarray(n, dtype=np.float64), t, cfg.integration_step_s, steps,
+                             stride, self._p, int(self.disturbance), pos, end)
+        return pos, end
+
+    def predicted_path(self, state: np.ndarray, t: float, delta: float, n: float) -> np.ndarray:
+        """(north, east) of one held command every integration step, shape (steps + 1, 2) [m]."""
+        cfg = self.config
+        pos = np.empty((1, cfg.prediction_steps + 1, 2))
+        end = np.empty((1, STATE_SIZE))
+        predict_held_samples(state, np.array([delta]), np.array([n]), t, cfg.integration_step_s,
+                             cfg.prediction_steps, 1, self._p, int(self.disturbance), pos, end)
+        return pos[0]
+
     def _pack(self, obstacles: tuple[Obstacle, ...]) -> PackedObstacles:
         if self._packed_key is None or obstacles != self._packed_key:
             self._packed = pack_obstacles(obstacles)
             self._packed_key = obstacles
         return self._packed
 
-    def clearances(self, px: np.ndarray, py: np.ndarray, targets: np.ndarray,
-                   packed: PackedObstacles) -> np.ndarray:
-        """Minimum clearance of each sampled path (c, m + 1) over obstacles and targets, capped at d_r."""
+    def clearances(self, pos: np.ndarray, end: np.ndarray, targets: np.ndarray,
+                   packed: PackedObstacles) -> tuple[np.ndarray, np.ndarray]:
+        """
+        Clearances of the predicted paths, both capped at d_r [m].
+
+        Parameters
+        ----------
+        pos : ndarray, shape (c, m + 1, 2)
+            Sampled predicted positions (from :meth:`predict_samples`).
+        end : ndarray, shape (c, 10)
+            Predicted end states (for the look-ahead ray along the end course over ground).
+        targets : ndarray, shape (nt, 5)
+            From :func:`pack_targets`.
+        packed : PackedObstacles
+
+        Returns
+        -------
+        over_prediction : ndarray, shape (c,)
+            Minimum clearance to obstacles and targets over the prediction.
+        lookahead : ndarray, shape (c,)
+            Minimum clearance of the look-ahead ray to the static obstacles.
+        """
         cfg = self.config
-        cap = cfg.distance_range_m
-        own = cfg.own_radius_m
-        circles = packed.circles
-        circ = np.empty((circles.shape[0], 3))
-        circ[:, :2] = circles[:, :2]
-        circ[:, 2] = circles[:, 2] + own
-        # exact global pruning: everything farther than cap from the bounding circle of all paths
-        xmin, xmax, ymin, ymax = px.min(), px.max(), py.min(), py.max()
-        cx, cy = 0.5 * (xmin + xmax), 0.5 * (ymin + ymax)
-        rho = 0.5 * math.hypot(xmax - xmin, ymax - ymin)
-        if circ.shape[0]:
-            lb = np.hypot(circ[:, 0] - cx, circ[:, 1] - cy) - rho - circ[:, 2]
-            keep = lb < cap
-            circ = circ[keep][np.argsort(lb[keep], kind="stable")]
-        tg = targets
-        if tg.shape[0]:
-            horizon = cfg.prediction_time_s
-            ax, ay = tg[:, 0] - cx, tg[:, 1] - cy
-            ex, ey = tg[:, 2] * horizon, tg[:, 3] * horizon
-            ee = ex * ex + ey * ey
-            s = np.clip(np.where(ee > 0.0, -(ax * ex + ay * ey) / np.where(ee > 0.0, ee, 1.0), 0.0), 0.0, 1.0)
-            lb = np.hypot(ax + s * ex, ay + s * ey) - rho - tg[:, 4]
-            keep = lb < cap
-            tg = np.ascontiguousarray(tg[keep][np.argsort(lb[keep], kind="stable")])
+        px = np.ascontiguousarray(pos[:, :, 0])
+        py = np.ascontiguousarray(pos[:, :, 1])
+        course = end[:, PSI] + np.arctan2(end[:, V], end[:, U])
+        length = cfg.safety_lookahead_m
+        ray_x = px[:, -1] + length * np.cos(course)
+        ray_y = py[:, -1] + length * np.sin(course)
         out = np.empty(px.shape[0])
-        path_clearances(px, py, cfg.safety_sample_s, np.ascontiguousarray(circ), tg, packed.poly_xy,
-                        packed.poly_start, packed.poly_bound, own, cap, out)
-        return out
+        out_ray = np.empty(px.shape[0])
+        path_clearances(px, py, cfg.safety_sample_s, packed.circles, targets, packed.poly_xy,
+                        packed.poly_start, packed.poly_bound, cfg.own_radius_m, cfg.distance_range_m, ray_x,
+                        ray_y, out, out_ray)
+        return out, out_ray
 
     # ------------------------------------------------------------------ decision
     def step(self, state: np.ndarray, t: float, targets: Sequence[VesselState],
@@ -261,14 +307,12 @@ class FcsMpc:
         delta0 = min(max(float(s[DELTA_R]), -cfg.delta_max_rad), cfg.delta_max_rad)
         n0 = min(max(float(s[N]), 0.0), cfg.n_max_rps)
         delta, n = control_set(delta0, n0, cfg)
-        pred = self.predict(s, t, delta, n)
-        stride = cfg.safety_stride
-        px = np.ascontiguousarray(pred[:, ::stride, X])
-        py = np.ascontiguousarray(pred[:, ::stride, Y])
-        end = pred[:, -1, :]
+        pos, end = self.predict_samples(s, t, delta, n)
         speed = np.hypot(end[:, U], end[:, V])
-        clear = self.clearances(px, py, pack_targets(tgt, cfg.own_radius_m), self._pack(obs))
-        scores = score_candidates(end[:, X], end[:, Y], end[:, PSI], speed, clear, delta, delta0,
+        safety_targets = [tv for tv in tgt if tv.id not in self._stand_on_ids(enc)]
+        clear, ahead = self.clearances(pos, end, pack_targets(safety_targets, cfg.own_radius_m),
+                                       self._pack(obs))
+        scores = score_candidates(end[:, X], end[:, Y], end[:, PSI], speed, clear, ahead, delta, delta0,
                                   compliance_active(enc), goal_xy, cfg, self.model_params.m11,
                                   self.model_params.d11)
         chosen = select_candidate(scores, delta, n, delta0, n0)
@@ -281,9 +325,15 @@ class FcsMpc:
                 reason = "every candidate collides within the prediction"
             else:
                 reason = "no candidate survives the stop-distance test, eq. (19)"
-        path = np.ascontiguousarray(pred[applied, :, :2])
+        path = self.predicted_path(s, t, float(delta[applied]), float(n[applied]))
         return self._decision(float(delta[applied]), float(n[applied]), mode, reason, delta, n, scores,
                               chosen, path, t_start)
+
+    def _stand_on_ids(self, encounters: tuple[Encounter, ...]) -> set[str]:
+        """Targets the own ship stands on for (Rule 17(a)(i)) and that are not yet in extremis."""
+        limit = self.config.stand_on_extremis_tcpa_s
+        return {e.target_id for e in encounters
+                if e.risk and e.role == Role.STAND_ON and not (0.0 < e.tcpa <= limit)}
 
     @staticmethod
     def _emergency_index(scores: Scores, delta: np.ndarray, n: np.ndarray) -> int:

@@ -70,7 +70,7 @@ class Scores:
     stability : f4 = delta_m - |delta_i|, eq. (21) [rad]
     rapidity : f5 = V_p, eq. (22) [m/s]
     stop_distance : d_stop of eq. (19) [m]
-    eliminated : bool, removed by eq. (19) (d_stop > do_i) or colliding (do_i <= 0)
+    eliminated : bool, removed by eq. (19) (d_stop > do_i over the prediction) or colliding (do_i <= 0)
     quality : f_Q of eq. (24) over the surviving candidates, 0 for eliminated ones
     """
 
@@ -90,8 +90,9 @@ def wrap_pi(a: np.ndarray | float) -> np.ndarray:
 
 
 def score_candidates(end_x: np.ndarray, end_y: np.ndarray, end_psi: np.ndarray, end_speed: np.ndarray,
-                     min_clearance: np.ndarray, delta: np.ndarray, delta0: float, compliance_active: bool,
-                     goal: tuple[float, float], config: FcsMpcConfig, m11: float, d11: float) -> Scores:
+                     min_clearance: np.ndarray, lookahead_clearance: np.ndarray | None, delta: np.ndarray,
+                     delta0: float, compliance_active: bool, goal: tuple[float, float], config: FcsMpcConfig,
+                     m11: float, d11: float) -> Scores:
     """
     Evaluate eq. (17)-(24) for c candidates from their predicted end states and path clearances.
 
@@ -100,7 +101,11 @@ def score_candidates(end_x: np.ndarray, end_y: np.ndarray, end_psi: np.ndarray, 
     end_x, end_y, end_psi, end_speed : ndarray, shape (c,)
         Predicted position [m], heading [rad] and speed sqrt(u^2 + v^2) [m/s] at the end of the prediction.
     min_clearance : ndarray, shape (c,)
-        Minimum clearance over the prediction to every obstacle and target (eq. 25 radii), capped at d_r.
+        Minimum clearance over the prediction to every obstacle and target (eq. 25 radii), capped at d_r;
+        decides eq. (19) and collisions.
+    lookahead_clearance : ndarray, shape (c,), or None
+        Clearance of the look-ahead ray to the static obstacles (see the controller docstring); do_i is
+        min(min_clearance, max(lookahead_clearance, 0)). None: do_i from min_clearance alone.
     delta : ndarray, shape (c,)
         Candidate propulsion angle commands [rad].
     delta0 : float
@@ -116,7 +121,9 @@ def score_candidates(end_x: np.ndarray, end_y: np.ndarray, end_psi: np.ndarray, 
     nav = np.arctan2(goal[1] - end_y, goal[0] - end_x)
     theta = np.abs(wrap_pi(nav - end_psi))
     f1 = np.pi - theta
-    f2 = np.where(min_clearance < config.distance_range_m, min_clearance, config.d_max_m)
+    do = min_clearance if lookahead_clearance is None else np.minimum(min_clearance,
+                                                                      np.maximum(lookahead_clearance, 0.0))
+    f2 = np.where(do < config.distance_range_m, do, config.d_max_m)
     if compliance_active:
         f3 = np.maximum(delta - delta0, 0.0)
     else:
@@ -125,7 +132,7 @@ def score_candidates(end_x: np.ndarray, end_y: np.ndarray, end_psi: np.ndarray, 
     f5 = np.asarray(end_speed, dtype=np.float64)
     # eq. (19) with V-dot the model's deceleration at n = 0 from V: d11 V / m11, so d_stop = m11 V / (2 d11)
     d_stop = m11 * f5 / (2.0 * d11)
-    eliminated = (d_stop > f2) | (f2 <= 0.0)
+    eliminated = (d_stop > min_clearance) | (min_clearance <= 0.0)
     quality = np.zeros_like(f1)
     keep = ~eliminated
     if np.any(keep):

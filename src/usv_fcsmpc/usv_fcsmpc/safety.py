@@ -12,6 +12,9 @@ Clearances are distances minus the expanded radius RR_UO = R_USV + R_Obst of eq.
 targets the centre distance minus (own radius + obstacle radius); for polygons the distance to the
 boundary minus the own radius, negative inside.
 
+The *look-ahead ray* of a candidate is the straight continuation of its predicted end velocity (see
+:mod:`usv_fcsmpc.controller`, "f2"); its clearance to the static obstacles is returned separately.
+
 Pruning is exact (branch and bound): each path lies inside the bounding circle of its samples, so an
 obstacle whose distance to that circle is already at least the best clearance found so far (initially
 the cap, the distance range d_r) cannot lower the minimum and is skipped.
@@ -87,9 +90,23 @@ def polygon_signed_distance(px: float, py: float, xy: np.ndarray, i0: int, i1: i
 
 
 @njit
+def _polygon_segment_clearance(ax: float, ay: float, bx: float, by: float, poly_xy: np.ndarray, i0: int,
+                               i1: int, best: float, own_radius: float) -> float:
+    e0 = i1 - 1
+    for e in range(i0, i1):
+        d = segment_segment_distance(ax, ay, bx, by, poly_xy[e0, 0], poly_xy[e0, 1],
+                                     poly_xy[e, 0], poly_xy[e, 1]) - own_radius
+        if d < best:
+            best = d
+        e0 = e
+    return best
+
+
+@njit
 def _candidate_clearance(px: np.ndarray, py: np.ndarray, i: int, ts: float, circles: np.ndarray,
-                         targets: np.ndarray, poly_xy: np.ndarray, poly_start: np.ndarray,
-                         poly_bound: np.ndarray, own_radius: float, cap: float) -> float:
+                         order: np.ndarray, targets: np.ndarray, torder: np.ndarray, poly_xy: np.ndarray,
+                         poly_start: np.ndarray, poly_bound: np.ndarray, own_radius: float, cap: float,
+                         ray_x: float, ray_y: float) -> tuple[float, float]:
     m1 = px.shape[1]
     horizon = ts * (m1 - 1)
     xmin = px[i, 0]
@@ -104,20 +121,29 @@ def _candidate_clearance(px: np.ndarray, py: np.ndarray, i: int, ts: float, circ
     cx = 0.5 * (xmin + xmax)
     cy = 0.5 * (ymin + ymax)
     rho = 0.5 * math.sqrt((xmax - xmin) ** 2 + (ymax - ymin) ** 2)
+    ex = px[i, m1 - 1]
+    ey = py[i, m1 - 1]
+    rcx = 0.5 * (ex + ray_x)
+    rcy = 0.5 * (ey + ray_y)
+    rrho = 0.5 * math.sqrt((ray_x - ex) ** 2 + (ray_y - ey) ** 2)
     best = cap
-    for k in range(circles.shape[0]):
+    best_ray = cap
+    for kk in range(order.shape[0]):
+        k = order[kk]
         ox = circles[k, 0]
         oy = circles[k, 1]
         rr = circles[k, 2]
-        if math.sqrt((ox - cx) ** 2 + (oy - cy) ** 2) - rho - rr >= best:
-            continue
-        if m1 == 1:
-            best = min(best, math.sqrt((ox - px[i, 0]) ** 2 + (oy - py[i, 0]) ** 2) - rr)
-        for j in range(m1 - 1):
-            d = point_segment_distance(ox, oy, px[i, j], py[i, j], px[i, j + 1], py[i, j + 1]) - rr
-            if d < best:
-                best = d
-    for k in range(targets.shape[0]):
+        if math.sqrt((ox - cx) ** 2 + (oy - cy) ** 2) - rho - rr < best:
+            if m1 == 1:
+                best = min(best, math.sqrt((ox - px[i, 0]) ** 2 + (oy - py[i, 0]) ** 2) - rr)
+            for j in range(m1 - 1):
+                d = point_segment_distance(ox, oy, px[i, j], py[i, j], px[i, j + 1], py[i, j + 1]) - rr
+                if d < best:
+                    best = d
+        if math.sqrt((ox - rcx) ** 2 + (oy - rcy) ** 2) - rrho - rr < best_ray:
+            best_ray = min(best_ray, point_segment_distance(ox, oy, ex, ey, ray_x, ray_y) - rr)
+    for kk in range(torder.shape[0]):
+        k = torder[kk]
         ox = targets[k, 0]
         oy = targets[k, 1]
         vx = targets[k, 2]
@@ -139,36 +165,34 @@ def _candidate_clearance(px: np.ndarray, py: np.ndarray, i: int, ts: float, circ
             rx0 = rx1
             ry0 = ry1
     for q in range(poly_bound.shape[0]):
-        if math.sqrt((poly_bound[q, 0] - cx) ** 2 + (poly_bound[q, 1] - cy) ** 2) - rho - poly_bound[q, 2] \
-                - own_radius >= best:
-            continue
+        bx = poly_bound[q, 0]
+        by = poly_bound[q, 1]
+        br = poly_bound[q, 2] + own_radius
         i0 = poly_start[q]
         i1 = poly_start[q + 1]
-        for j in range(m1):
-            d = polygon_signed_distance(px[i, j], py[i, j], poly_xy, i0, i1)
+        if math.sqrt((bx - cx) ** 2 + (by - cy) ** 2) - rho - br < best:
+            for j in range(m1):
+                d = polygon_signed_distance(px[i, j], py[i, j], poly_xy, i0, i1)
+                if d < 0.0:
+                    best = min(best, d - own_radius)
+            for j in range(m1 - 1):
+                best = _polygon_segment_clearance(px[i, j], py[i, j], px[i, j + 1], py[i, j + 1], poly_xy,
+                                                  i0, i1, best, own_radius)
+        if math.sqrt((bx - rcx) ** 2 + (by - rcy) ** 2) - rrho - br < best_ray:
+            d = polygon_signed_distance(ex, ey, poly_xy, i0, i1)
             if d < 0.0:
-                best = min(best, d - own_radius)
-        for j in range(m1 - 1):
-            ax = px[i, j]
-            ay = py[i, j]
-            bx = px[i, j + 1]
-            by = py[i, j + 1]
-            e0 = i1 - 1
-            for e in range(i0, i1):
-                d = segment_segment_distance(ax, ay, bx, by, poly_xy[e0, 0], poly_xy[e0, 1],
-                                             poly_xy[e, 0], poly_xy[e, 1]) - own_radius
-                if d < best:
-                    best = d
-                e0 = e
-    return best
+                best_ray = min(best_ray, d - own_radius)
+            best_ray = _polygon_segment_clearance(ex, ey, ray_x, ray_y, poly_xy, i0, i1, best_ray, own_radius)
+    return best, best_ray
 
 
 @njit
 def path_clearances(px: np.ndarray, py: np.ndarray, ts: float, circles: np.ndarray, targets: np.ndarray,
                     poly_xy: np.ndarray, poly_start: np.ndarray, poly_bound: np.ndarray,
-                    own_radius: float, cap: float, out: np.ndarray) -> None:
+                    own_radius: float, cap: float, ray_x: np.ndarray, ray_y: np.ndarray, out: np.ndarray,
+                    out_ray: np.ndarray) -> None:
     """
-    Minimum clearance [m] of each predicted path over the prediction, capped at ``cap``.
+    Minimum clearance [m] of each predicted path over the prediction, and of its look-ahead ray.
 
     Parameters
     ----------
@@ -177,18 +201,67 @@ def path_clearances(px: np.ndarray, py: np.ndarray, ts: float, circles: np.ndarr
     ts : float
         Sample interval [s].
     circles : ndarray, shape (nc, 3)
-        Static circles [x, y, R_obst + R_USV] (eq. 25) [m].
+        Static circles [x, y, R_obst] [m]; expanded here by ``own_radius`` (eq. 25).
     targets : ndarray, shape (nt, 5)
         Targets at the decision time [x, y, v_north, v_east, R_target + R_USV] (SI).
     poly_xy, poly_start, poly_bound : ndarray
         Polygons as packed by :func:`usv_fcsmpc.obstacles.pack_obstacles`.
     own_radius : float
-        R_USV [m], subtracted from polygon distances.
+        R_USV [m].
     cap : float
-        Upper bound of the result (the distance range d_r) [m].
+        Upper bound of the results (the distance range d_r) [m].
+    ray_x, ray_y : ndarray, shape (c,)
+        End of each candidate's look-ahead ray, which starts at its last sample; static obstacles only.
     out : ndarray, shape (c,)
-        Receives min(cap, minimum clearance); negative values mean a predicted collision.
+        Receives min(cap, minimum clearance over the prediction to obstacles and targets); negative
+        values mean a predicted collision.
+    out_ray : ndarray, shape (c,)
+        Receives min(cap, minimum clearance of the ray to the static obstacles).
     """
-    for i in range(px.shape[0]):
-        out[i] = _candidate_clearance(px, py, i, ts, circles, targets, poly_xy, poly_start, poly_bound,
-                                      own_radius, cap)
+    c = px.shape[0]
+    # exact global pruning: obstacles farther than cap from the bounding circle of every path and ray
+    xmin = math.inf
+    xmax = -math.inf
+    ymin = math.inf
+    ymax = -math.inf
+    for i in range(c):
+        for j in range(px.shape[1]):
+            xmin = min(xmin, px[i, j])
+            xmax = max(xmax, px[i, j])
+            ymin = min(ymin, py[i, j])
+            ymax = max(ymax, py[i, j])
+        xmin = min(xmin, ray_x[i])
+        xmax = max(xmax, ray_x[i])
+        ymin = min(ymin, ray_y[i])
+        ymax = max(ymax, ray_y[i])
+    gx = 0.5 * (xmin + xmax)
+    gy = 0.5 * (ymin + ymax)
+    grho = 0.5 * math.sqrt((xmax - xmin) ** 2 + (ymax - ymin) ** 2)
+    nc = circles.shape[0]
+    expanded = np.empty((nc, 3))
+    bound = np.empty(nc)
+    for k in range(nc):
+        expanded[k, 0] = circles[k, 0]
+        expanded[k, 1] = circles[k, 1]
+        expanded[k, 2] = circles[k, 2] + own_radius
+        bound[k] = math.sqrt((circles[k, 0] - gx) ** 2 + (circles[k, 1] - gy) ** 2) - grho - expanded[k, 2]
+    order = np.argsort(bound, kind="mergesort")  # nearest first: tightens the per-candidate bound early
+    keep = 0
+    while keep < nc and bound[order[keep]] < cap:
+        keep += 1
+    order = order[:keep]
+    horizon = ts * (px.shape[1] - 1)
+    nt = targets.shape[0]
+    tbound = np.empty(nt)
+    for k in range(nt):
+        tbound[k] = point_segment_distance(gx, gy, targets[k, 0], targets[k, 1],
+                                           targets[k, 0] + targets[k, 2] * horizon,
+                                           targets[k, 1] + targets[k, 3] * horizon) - grho - targets[k, 4]
+    torder = np.argsort(tbound, kind="mergesort")
+    keep = 0
+    while keep < nt and tbound[torder[keep]] < cap:
+        keep += 1
+    torder = torder[:keep]
+    for i in range(c):
+        out[i], out_ray[i] = _candidate_clearance(px, py, i, ts, expanded, order, targets, torder, poly_xy,
+                                                  poly_start, poly_bound, own_radius, cap, ray_x[i], ray_y[i])

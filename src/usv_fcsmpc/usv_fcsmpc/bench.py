@@ -1,0 +1,200 @@
+"""
+Timing benchmark of one FCS-MPC decision (issue 5, ``usv-cas bench``).
+
+Three measurements in one process, on seeded synthetic worlds (NED, SI):
+
+(a) ``paper_set``: the Table 2 control set (delta_d 1 deg, n_d 1.7 r/s: 99 candidates) with 30 static
+    circles (radius 5-15 m, 60-200 m from the own ship) and 3 targets (150-300 m away, 5-10 m/s)
+    within the distance range, own ship at 6-10 m/s.
+(b) ``large_set``: delta_d 0.25 deg and n_d 0.56 r/s (41 x 25 = 1025 candidates), 100 targets within
+    the 500 m detection area and 500 static circles (radius 5-30 m) scattered over a 2 km x 2 km chart
+    around the own ship.
+(c) ``reference``: :func:`usv_fcsmpc.reference.reference_decision` (a per-candidate Python loop over
+    rk4_step and the same quality function) on the worlds of (a); its median over that of (a) is
+    ``speedup_vs_reference``.
+
+Each decision uses the next of ``WORLDS`` pre-built worlds (so caches of one world do not flatter the
+figures); the first decision of each kind is a warm-up (numba compilation) and is not timed.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from usv_colregs.types import VesselState
+from usv_model.dynamics import initial_state, thruster_speed_for_surge
+
+from .config import FcsMpcConfig
+from .controller import FcsMpc
+from .obstacles import CircleObstacle
+from .reference import reference_decision
+
+#: Distinct seeded worlds cycled through by the decisions.
+WORLDS = 20
+#: Table 2 control set and the ~1000-candidate one of (b).
+PAPER_CONFIG = FcsMpcConfig()
+LARGE_CONFIG = FcsMpcConfig(delta_step_rad=math.radians(0.25), n_step_rps=0.56)
+
+
+@dataclass(frozen=True)
+class World:
+    """One decision's inputs."""
+
+    state: np.ndarray
+    targets: tuple[VesselState, ...]
+    obstacles: tuple[CircleObstacle, ...]
+    goal: tuple[float, float]
+
+
+def _own_state(rng: np.random.Generator) -> np.ndarray:
+    speed = rng.uniform(6.0, 10.0)
+    return initial_state(psi=rng.uniform(0.0, 2.0 * math.pi), u=speed, n=thruster_speed_for_surge(speed),
+                         delta=math.radians(rng.uniform(-10.0, 10.0)))
+
+
+def _circle_ring(rng: np.random.Generator, count: int, r_min: float, r_max: float, rad: tuple[float, float]
+                 ) -> tuple[CircleObstacle, ...]:
+    rho = rng.uniform(r_min, r_max, count)
+    ang = rng.uniform(0.0, 2.0 * math.pi, count)
+    radius = rng.uniform(*rad, count)
+    return tuple(CircleObstacle(float(r * math.cos(a)), float(r * math.sin(a)), float(s), f"o{k}")
+                 for k, (r, a, s) in enumerate(zip(rho, ang, radius, strict=True)))
+
+
+def _targets(rng: np.random.Generator, count: int, r_min: float, r_max: float) -> tuple[VesselState, ...]:
+    rho = rng.uniform(r_min, r_max, count)
+    ang = rng.uniform(0.0, 2.0 * math.pi, count)
+    out = []
+    for k in range(count):
+        x, y = rho[k] * math.cos(ang[k]), rho[k] * math.sin(ang[k])
+        course = math.atan2(-y, -x) + rng.uniform(-0.6, 0.6)  # roughly towards the own ship
+        out.append(VesselState(float(x), float(y), course % (2.0 * math.pi), float(rng.uniform(5.0, 10.0)),
+                               3.51, f"t{k}"))
+    return tuple(out)
+
+
+def paper_worlds(seed: int = 0) -> list[World]:
+    """Worlds of (a): 30 static circles and 3 targets within the distance range."""
+    rng = np.random.default_rng(seed)
+    worlds = []
+    for _ in range(WORLDS):
+        state = _own_state(rng)
+        obstacles = _circle_ring(rng, 30, 60.0, 200.0, (5.0, 15.0))
+        goal = (float(1000.0 * math.cos(state[2])), float(1000.0 * math.sin(state[2])))
+        worlds.append(World(state, _targets(rng, 3, 150.0, 300.0), obstacles, goal))
+    return worlds
+
+
+def large_worlds(seed: int = 1) -> list[World]:
+    """Worlds of (b): 100 targets within 500 m and 500 static circles over a 2 km x 2 km chart."""
+    rng = np.random.default_rng(seed)
+    worlds = []
+    for _ in range(WORLDS):
+        state = _own_state(rng)
+        xy = rng.uniform(-1000.0, 1000.0, (500, 2))
+        radius = rng.uniform(5.0, 30.0, 500)
+        keep_clear = np.hypot(xy[:, 0], xy[:, 1]) - radius > 40.0  # the own ship starts in open water
+        xy[~keep_clear] *= 1000.0 / np.hypot(xy[~keep_clear, 0], xy[~keep_clear, 1])[:, None]
+        obstacles = tuple(CircleObstacle(float(a), float(b), float(r), f"o{k}")
+                          for k, ((a, b), r) in enumerate(zip(xy, radius, strict=True)))
+        goal = (float(1000.0 * math.cos(state[2])), float(1000.0 * math.sin(state[2])))
+        worlds.append(World(state, _targets(rng, 100, 60.0, 500.0), obstacles, goal))
+    return worlds
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Per-decision wall times of one benchmark [s]."""
+
+    candidates: int
+    times_s: np.ndarray
+
+    def as_dict(self) -> dict[str, float | int]:
+        """``candidates``, ``median_ms``, ``p99_ms`` and ``decisions``."""
+        return {"candidates": self.candidates, "median_ms": round(float(np.median(self.times_s)) * 1e3, 4),
+                "p99_ms": round(float(np.percentile(self.times_s, 99)) * 1e3, 4),
+                "decisions": int(self.times_s.shape[0])}
+
+
+def _time(decide: Callable[[World], object], worlds: list[World], decisions: int,
+          progress: Callable[[str], None] | None, label: str) -> np.ndarray:
+    decide(worlds[0])  # warm-up / compilation
+    times = np.empty(decisions)
+    for k in range(decisions):
+        world = worlds[k % len(worlds)]
+        t0 = time.perf_counter()
+        decide(world)
+        times[k] = time.perf_counter() - t0
+        if progress and (k + 1) % max(1, decisions // 4) == 0:
+            progress(f"{label}: {k + 1}/{decisions} decisions, median so far "
+                     f"{np.median(times[:k + 1]) * 1e3:.3f} ms")
+    return times
+
+
+def run_benchmark(decisions: int = 200, reference_decisions: int = 20,
+                  progress: Callable[[str], None] | None = None) -> dict[str, object]:
+    """
+    Run (a), (b) and (c); return the ``--json`` report.
+
+    Keys: ``paper_set``, ``large_set``, ``reference`` (each ``candidates``, ``median_ms``, ``p99_ms``,
+    ``decisions``), ``speedup_vs_reference``, and ``reference_agrees`` (fraction of the reference's
+    decisions whose command equals the controller's on the same world).
+    """
+    report: dict[str, object] = {}
+    pw = paper_worlds()
+    mpc = FcsMpc(PAPER_CONFIG)
+
+    def decide_paper(w: World) -> object:
+        return mpc.step(w.state, 0.0, w.targets, w.obstacles, w.goal, ())
+
+    c_paper = decide_paper(pw[0]).candidate_count
+    paper = Timing(c_paper, _time(decide_paper, pw, decisions, progress, "paper_set"))
+    report["paper_set"] = paper.as_dict()
+
+    lw = large_worlds()
+    big = FcsMpc(LARGE_CONFIG)
+
+    def decide_large(w: World) -> object:
+        return big.step(w.state, 0.0, w.targets, w.obstacles, w.goal, ())
+
+    c_large = decide_large(lw[0]).candidate_count
+    large = Timing(c_large, _time(decide_large, lw, decisions, progress, "large_set"))
+    report["large_set"] = large.as_dict()
+
+    def decide_ref(w: World) -> object:
+        return reference_decision(w.state, 0.0, w.targets, w.obstacles, w.goal, (), PAPER_CONFIG)
+
+    ref = Timing(c_paper, _time(decide_ref, pw, reference_decisions, progress, "reference"))
+    report["reference"] = ref.as_dict()
+    report["speedup_vs_reference"] = round(float(np.median(ref.times_s) / np.median(paper.times_s)), 1)
+    agree = 0
+    for w in pw:
+        d = decide_paper(w)
+        _, dr, nr = reference_decision(w.state, 0.0, w.targets, w.obstacles, w.goal, (), PAPER_CONFIG)
+        agree += int(abs(dr - d.delta_cmd) < 1e-12 and abs(nr - d.n_cmd) < 1e-12)
+    report["reference_agrees"] = agree / len(pw)
+    return report
+
+
+def format_report(report: dict[str, object]) -> str:
+    """Human-readable lines of :func:`run_benchmark`'s report."""
+    lines = []
+    for key, target in (("paper_set", "<= 1 ms"), ("large_set", "<= 20 ms"), ("reference", "")):
+        r = report[key]
+        assert isinstance(r, dict)
+        lines.append(f"{key:10s} c={r['candidates']:5d}  median {r['median_ms']:8.3f} ms  "
+                     f"p99 {r['p99_ms']:8.3f} ms  ({r['decisions']} decisions)"
+                     f"{'  target ' + target if target else ''}")
+    lines.append(f"speedup vs reference: {report['speedup_vs_reference']}x (target >= 50x); reference agrees "
+                 f"on {report['reference_agrees']:.0%} of the worlds")
+    return "\n".join(lines)
+
+
+def stderr_progress(message: str) -> None:
+    """Progress lines go to stderr so that ``--json`` output stays clean."""
+    print(message, file=sys.stderr, flush=True)
