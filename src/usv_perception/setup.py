@@ -6,7 +6,9 @@ from setuptools import find_packages, setup
 PACKAGE = "usv_perception"
 
 # Console scripts that `ros2 run usv_perception <name>` finds; each is a thin main() in a *_node.py module.
-CONSOLE_SCRIPTS: list[str] = []
+CONSOLE_SCRIPTS: list[str] = [
+    "ais_node = usv_perception.ais_node:main",
+]
 
 setup(
     name=PACKAGE,
