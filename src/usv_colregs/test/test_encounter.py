@@ -304,3 +304,20 @@ def test_tracker_array_form_equals_object_form():
     assert [int(s) for s in arr.situation[:2]] == [int(e.situation) for e in objs] == [int(RCS), int(HO)]
     with pytest.raises(ColregsInputError, match="expected shape"):
         b.assess_arrays(own, ["x"], [1.0, 2.0], [1.0, 2.0], [0.0, 0.0], [1.0, 1.0], 1.0)
+
+
+def test_tracker_records_equal_normally_built_encounters():
+    from usv_colregs import encounter as enc_mod
+    from usv_colregs.types import Encounter
+
+    own = VesselState(0.0, 0.0, 0.0, 10.0, id="OV")
+    scenes = [collision(45, 20)[1], relative(0, 400, 180)[1], relative(90, 50, 0)[1]]
+    targets = [VesselState(t.x, t.y, t.course, t.speed, t.radius, f"T{i}") for i, t in enumerate(scenes)]
+    fast = EncounterTracker().assess(own, targets, 0.0)
+    slow = [classify_encounter(own, t) for t in targets]
+    assert enc_mod._FAST_RECORDS
+    assert fast == slow
+    for e, s in zip(fast, slow, strict=True):
+        assert type(e) is Encounter and hash(e) == hash(s) and repr(e) == repr(s)
+    with pytest.raises(AttributeError):
+        fast[0].risk = False

@@ -87,8 +87,34 @@ _TWO_PI = 2.0 * math.pi
 _SF, _HO, _OT, _LCS, _RCS = (int(s) for s in (Situation.SF, Situation.HO, Situation.OT, Situation.LCS,
                                               Situation.RCS))
 _NONE, _GIVE_WAY, _STAND_ON = int(Role.NONE), int(Role.GIVE_WAY), int(Role.STAND_ON)
-_SITUATIONS = {int(s): s for s in Situation}
-_ROLES = {int(r): r for r in Role}
+_SITUATIONS = [Situation(i) if i in {int(x) for x in Situation} else None
+               for i in range(max(int(x) for x in Situation) + 1)]
+_ROLES = [Role(i) if i in {int(x) for x in Role} else None for i in range(max(int(x) for x in Role) + 1)]
+
+# The tracker builds hundreds of Encounter records per call; a frozen dataclass's __init__ sets each
+# field through object.__setattr__ (about 1.6 us a record). When Encounter is exactly the plain frozen
+# dataclass below (no __post_init__, no slots, these fields), the record's __dict__ is set in one call
+# instead (about 0.7 us); the result is equal to, and indistinguishable from, a normally built record.
+_ENCOUNTER_FIELDS = ("target_id", "situation", "role", "risk", "dcpa", "tcpa", "range", "bearing")
+_FAST_RECORDS = (tuple(f.name for f in dataclasses.fields(Encounter)) == _ENCOUNTER_FIELDS
+                 and not hasattr(Encounter, "__post_init__") and "__slots__" not in vars(Encounter))
+
+
+def _records(ids, sit, role, risk, dcpa, tcpa, rng, brg, index) -> list[Encounter]:
+    """Encounter records of the targets at ``index`` (lists of plain values)."""
+    S, R = _SITUATIONS, _ROLES
+    if not _FAST_RECORDS:
+        return [Encounter(ids[i], S[sit[i]], R[role[i]], risk[i], dcpa[i], tcpa[i], rng[i], brg[i])
+                for i in index]
+    new, set_dict = object.__new__, object.__setattr__
+    out = []
+    for i in index:
+        e = new(Encounter)
+        set_dict(e, "__dict__", {"target_id": ids[i], "situation": S[sit[i]], "role": R[role[i]],
+                                 "risk": risk[i], "dcpa": dcpa[i], "tcpa": tcpa[i], "range": rng[i],
+                                 "bearing": brg[i]})
+        out.append(e)
+    return out
 
 
 class Action(enum.IntEnum):
@@ -390,6 +416,5 @@ class EncounterTracker:
         sit, role, risk = res.situation.tolist(), res.role.tolist(), res.risk.tolist()
         dcpa, tcpa, rng, brg = (res.dcpa.tolist(), res.tcpa.tolist(), res.range.tolist(),
                                 res.bearing.tolist())
-        return [Encounter(target_id=ids[i], situation=_SITUATIONS[sit[i]], role=_ROLES[role[i]],
-                          risk=risk[i], dcpa=dcpa[i], tcpa=tcpa[i], range=rng[i], bearing=brg[i])
-                for i in np.flatnonzero(res.in_detection_area).tolist()]
+        return _records(ids, sit, role, risk, dcpa, tcpa, rng, brg,
+                        np.flatnonzero(res.in_detection_area).tolist())
