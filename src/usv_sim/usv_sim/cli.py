@@ -34,6 +34,9 @@ def register(subparsers: Any) -> None:
     scn = subparsers.add_parser("scenarios", help="list the bundled scenarios",
                                 description="List the bundled scenarios (names usable with `run`).")
     scn.set_defaults(func=scenarios_command)
+    from .reproduce import register as register_reproduce
+
+    register_reproduce(subparsers)
 
 
 def scenarios_command(args: argparse.Namespace) -> int:
