@@ -131,13 +131,14 @@ def pod_forces(delta: float, n: float, p: np.ndarray) -> tuple[float, float, flo
 
 
 @njit(inline="always")
-def hull_rates(psi: float, u: float, v: float, r: float, tau_u: float, tau_v: float, tau_r: float, t: float,
-               p: np.ndarray, disturbance: int) -> tuple[float, float, float, float, float, float]:
+def hull_rates_cs(cos_psi: float, sin_psi: float, u: float, v: float, r: float, tau_u: float, tau_v: float,
+                  tau_r: float, t: float, p: np.ndarray, disturbance: int
+                  ) -> tuple[float, float, float, float, float, float]:
     """
     Kinematics eq. (3) and kinetics eq. (6) (eq. 27 with the ``PAPER`` disturbance) of the hull.
 
-    Returns (x', y', psi', u', v', r') for heading ``psi`` [rad], body velocities ``u, v`` [m/s],
-    ``r`` [rad/s] and control forces ``tau_*`` [N, N m] at time ``t`` [s].
+    Returns (x', y', psi', u', v', r') for the heading given by its cosine and sine, body velocities
+    ``u, v`` [m/s], ``r`` [rad/s] and control forces ``tau_*`` [N, N m] at time ``t`` [s].
     """
     m11 = p[P_M11]
     m22 = p[P_M22]
@@ -154,10 +155,37 @@ def hull_rates(psi: float, u: float, v: float, r: float, tau_u: float, tau_v: fl
         tau_u += b_u
         tau_v += b_v
         tau_r += b_r
-    cpsi = math.cos(psi)
-    spsi = math.sin(psi)
-    return (u * cpsi - v * spsi, u * spsi + v * cpsi, r,
+    return (u * cos_psi - v * sin_psi, u * sin_psi + v * cos_psi, r,
             f_u + tau_u / m11, f_v + tau_v / m22, f_r + tau_r / m33)
+
+
+@njit(inline="always")
+def hull_rates(psi: float, u: float, v: float, r: float, tau_u: float, tau_v: float, tau_r: float, t: float,
+               p: np.ndarray, disturbance: int) -> tuple[float, float, float, float, float, float]:
+    """:func:`hull_rates_cs` at heading ``psi`` [rad]."""
+    return hull_rates_cs(math.cos(psi), math.sin(psi), u, v, r, tau_u, tau_v, tau_r, t, p, disturbance)
+
+
+#: Largest heading increment [rad] rotated by the series of :func:`rotate_heading` (beyond: libm).
+ROTATE_SERIES_MAX_RAD = 0.05
+
+
+@njit(inline="always")
+def rotate_heading(cos_psi: float, sin_psi: float, dpsi: float) -> tuple[float, float]:
+    """
+    (cos, sin) of psi + dpsi from those of psi; a Taylor series for |dpsi| <= ROTATE_SERIES_MAX_RAD.
+
+    The series is truncated after dpsi^6 (cos) and dpsi^7 (sin): the first omitted terms are below
+    0.05^8 / 8! ~ 1e-15, i.e. at rounding level, and cost a fraction of a libm cos/sin pair.
+    """
+    if abs(dpsi) > ROTATE_SERIES_MAX_RAD:
+        c = math.cos(dpsi)
+        s = math.sin(dpsi)
+    else:
+        a2 = dpsi * dpsi
+        c = 1.0 - a2 * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0)))
+        s = dpsi * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0))))
+    return cos_psi * c - sin_psi * s, sin_psi * c + cos_psi * s
 
 
 @njit(inline="always")
@@ -306,8 +334,10 @@ def predict_held_samples(s0: np.ndarray, delta_cmd: np.ndarray, n_cmd: np.ndarra
     With a held command the steering gear and the thruster ramps do not depend on the hull, so their RK4
     stage values (gear stages of :func:`gear_rates`, thrust angle and speed ramps) are computed once per
     distinct ``delta_cmd`` and per distinct ``n_cmd`` (11 and 9 for the paper's 99 candidates) and only
-    the hull (:func:`hull_rates`) is integrated per candidate. The arithmetic is that of
-    :func:`rk4_step`, so the result equals :func:`simulate_held_batch` to rounding.
+    the hull (:func:`hull_rates_cs`) is integrated per candidate. The arithmetic is that of
+    :func:`rk4_step` except that cos/sin of the stage headings are rotated from those of the step's
+    start (:func:`rotate_heading`) instead of calling libm eight times per step, so the result equals
+    :func:`simulate_held_batch` to rounding (~1e-11 m over 15 s).
 
     Parameters
     ----------
@@ -399,27 +429,34 @@ def predict_held_samples(s0: np.ndarray, delta_cmd: np.ndarray, n_cmd: np.ndarra
         u = s0[U]
         v = s0[V]
         r = s0[R]
+        cpsi = math.cos(psi)
+        spsi = math.sin(psi)
         pos[i, 0, 0] = x
         pos[i, 0, 1] = y
         for k in range(steps):
             t = t0 + k * h
             thr = thrust[b, k, 0]
             tv = thr * gsin[a, k, 0]
-            k1 = hull_rates(psi, u, v, r, thr * gcos[a, k, 0], tv, tv * lever, t, p, disturbance)
+            k1 = hull_rates_cs(cpsi, spsi, u, v, r, thr * gcos[a, k, 0], tv, tv * lever, t, p, disturbance)
             thr = thrust[b, k, 1]
             tv = thr * gsin[a, k, 1]
-            k2 = hull_rates(psi + half * k1[2], u + half * k1[3], v + half * k1[4], r + half * k1[5],
-                            thr * gcos[a, k, 1], tv, tv * lever, t + half, p, disturbance)
+            c2, s2 = rotate_heading(cpsi, spsi, half * k1[2])
+            k2 = hull_rates_cs(c2, s2, u + half * k1[3], v + half * k1[4], r + half * k1[5],
+                               thr * gcos[a, k, 1], tv, tv * lever, t + half, p, disturbance)
             tv = thr * gsin[a, k, 2]
-            k3 = hull_rates(psi + half * k2[2], u + half * k2[3], v + half * k2[4], r + half * k2[5],
-                            thr * gcos[a, k, 2], tv, tv * lever, t + half, p, disturbance)
+            c3, s3 = rotate_heading(cpsi, spsi, half * k2[2])
+            k3 = hull_rates_cs(c3, s3, u + half * k2[3], v + half * k2[4], r + half * k2[5],
+                               thr * gcos[a, k, 2], tv, tv * lever, t + half, p, disturbance)
             thr = thrust[b, k, 2]
             tv = thr * gsin[a, k, 3]
-            k4 = hull_rates(psi + h * k3[2], u + h * k3[3], v + h * k3[4], r + h * k3[5],
-                            thr * gcos[a, k, 3], tv, tv * lever, t + h, p, disturbance)
+            c4, s4 = rotate_heading(cpsi, spsi, h * k3[2])
+            k4 = hull_rates_cs(c4, s4, u + h * k3[3], v + h * k3[4], r + h * k3[5],
+                               thr * gcos[a, k, 3], tv, tv * lever, t + h, p, disturbance)
             x += sixth * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
             y += sixth * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
-            psi += sixth * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2])
+            dpsi = sixth * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2])
+            psi += dpsi
+            cpsi, spsi = rotate_heading(cpsi, spsi, dpsi)
             u += sixth * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3])
             v += sixth * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4])
             r += sixth * (k1[5] + 2.0 * k2[5] + 2.0 * k3[5] + k4[5])
