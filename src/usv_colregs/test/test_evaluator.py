@@ -237,3 +237,21 @@ def test_missing_run_directory_is_an_error(tmp_path):
         evaluate_trajectory(tmp_path)
     with pytest.raises(TrajectoryError, match="no such file"):
         evaluate_trajectory(tmp_path / "nope.csv")
+
+
+def test_cpa_is_where_the_vessels_open_not_at_a_later_approach():
+    # own ship stopped; the target closes head-on to 250 m, turns away (opening), then creeps back at
+    # 2 m/s, which is no risk (TCPA > 30 s) until 60 m: the first encounter's CPA is the 250 m at t = 10 s
+    t = np.arange(0.0, 160.0, DT)
+    x = np.where(t <= 10.0, 350.0 - 10.0 * t, np.where(t <= 15.0, 250.0 + 10.0 * (t - 10.0),
+                                                          300.0 - 2.0 * (t - 15.0)))
+    course = np.where((t > 10.0) & (t <= 15.0), 0.0, math.pi)
+    speed = np.where(t <= 10.0, 10.0, np.where(t <= 15.0, 10.0, 2.0))
+    own = {"t": t, "x": np.zeros_like(t), "y": np.zeros_like(t), "course": np.zeros_like(t),
+           "speed": np.zeros_like(t)}
+    tv = {"t": t, "x": x, "y": np.full_like(t, 20.0), "course": course, "speed": speed}
+    first, second = evaluate_trajectory(run(own, TV1=tv))
+    assert first.onset_t_s == pytest.approx(5.1, abs=0.11)
+    assert first.cpa_t_s == pytest.approx(10.0, abs=0.11)
+    assert first.cpa_distance_m == pytest.approx(math.hypot(250.0, 20.0), abs=1.1)
+    assert second.onset_t_s > 100.0 and second.cpa_distance_m < 100.0

@@ -12,8 +12,9 @@ Per target the run is cut into encounters:
   :class:`~usv_colregs.encounter.EncounterTracker`). Successive episodes belong to one encounter as long
   as TCPA stays > 0 in the gap (the vessels have not yet passed: the risk only lapsed, e.g. because the
   give-way vessel's manoeuvre opened the DCPA); the situation and role are those at the first onset.
-* The encounter's window runs from its onset to the next encounter's onset (or the end of the run); its
-  CPA is the sample of minimum centre distance in the window, clearance = distance - both radii.
+* The encounter runs from its onset until the vessels open (TCPA <= 0) after its last risky sample (at
+  the latest the next encounter's onset or the end of the run); its CPA is the sample of minimum centre
+  distance in that span, clearance = distance - both radii.
 * A target never at risk gives one record with situation SF over the whole run (clearance only).
 
 Own manoeuvre, measured from the onset sample to the CPA: the course deviation (unwrapped, + to
@@ -250,7 +251,12 @@ def _evaluate_window(p: _Pair, tid: str, k0: int, k_end: int, cfg: ColregsConfig
     res = p.res
     sit = Situation(int(res.geometric_situation[k0]))
     role = Role(int(res.geometric_role[k0]))
-    k_cpa = k0 + int(np.argmin(p.dist[k0:k_end]))
+    # the encounter is over once the vessels open (TCPA <= 0) after its last risky sample
+    risky = np.flatnonzero(res.risk[k0:k_end])
+    k_last_risk = k0 + int(risky[-1])
+    opening = np.flatnonzero(res.tcpa[k_last_risk:k_end] <= 0.0)
+    k_over = k_end if opening.size == 0 else k_last_risk + int(opening[0]) + 1
+    k_cpa = k0 + int(np.argmin(p.dist[k0:k_over]))
     t_cpa = float(p.t[k_cpa])
     clearance = float(p.clear[k_cpa])
     cclass = clearance_class(clearance, cfg)
@@ -326,8 +332,7 @@ def _evaluate_window(p: _Pair, tid: str, k0: int, k_end: int, cfg: ColregsConfig
     if sit == Situation.RCS:
         # own position in the target's frame: along its bow, lateral to its starboard; looked at from
         # the onset until RULE15_AFTER_S after the later of the CPA and the last risky sample
-        risky = np.flatnonzero(res.risk[k0:k_end])
-        k_last = max(k_cpa, k0 + int(risky[-1]) if risky.size else k0)
+        k_last = max(k_cpa, k_last_risk)
         k_stop = k0 + int(np.searchsorted(p.t[k0:k_end], p.t[k_last] + RULE15_AFTER_S, side="right"))
         dx, dy = p.ox[k0:k_stop] - p.tx[k0:k_stop], p.oy[k0:k_stop] - p.ty[k0:k_stop]
         c, s = np.cos(p.tc[k0:k_stop]), np.sin(p.tc[k0:k_stop])
