@@ -140,12 +140,13 @@ class GraphLauncher:
         proc = node.process
         assert proc is not None and proc.stdout is not None
         label = node.spec.label
-        for raw in proc.stdout:
-            line = raw.rstrip("\n")
-            node.lines.append(line)
-            if len(node.lines) > self.keep_lines:
-                del node.lines[: len(node.lines) - self.keep_lines]
-            self._say(f"[{label}] {line}")
+        with proc.stdout:
+            for raw in proc.stdout:
+                line = raw.rstrip("\n")
+                node.lines.append(line)
+                if len(node.lines) > self.keep_lines:
+                    del node.lines[: len(node.lines) - self.keep_lines]
+                self._say(f"[{label}] {line}")
 
     def _spawn(self, node: NodeProcess) -> None:
         node.process = subprocess.Popen(node.argv, env=self.env, stdout=subprocess.PIPE,

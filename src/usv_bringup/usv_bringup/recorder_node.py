@@ -19,18 +19,25 @@ from pathlib import Path
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import QoSProfile
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from usv_model.base_node import ParamSpec, declare_parameters, steady_timer
-from usv_model.conversions import CLOCK_QOS, COMMAND_QOS, DEFAULT_QOS, LATCHED_QOS, RELIABLE_QOS, STATE_QOS
-from usv_model.conversions import message_class
+from usv_model.conversions import LATCHED_QOS, message_class
 
 from .bags import BagWriter
 from .graph import topics_of
 
-#: The rclpy QoS of each QoS kind of usv_bringup.graph's topic table.
-_QOS: dict[str, QoSProfile] = {"reliable1": STATE_QOS, "reliable": RELIABLE_QOS, "default": DEFAULT_QOS,
-                               "latched": LATCHED_QOS, "clock": CLOCK_QOS, "command": COMMAND_QOS}
+#: The recorder's subscription QoS per QoS kind of usv_bringup.graph's topic table: compatible with the
+#: publishers' (reliable, transient local for latched topics) but with a deep queue, so that a burst
+#: (lockstep runs at many times real time) is queued rather than overwritten as a depth-1 reader would.
+RECORD_DEPTH = 1000
+_QOS: dict[str, QoSProfile] = {
+    "reliable1": QoSProfile(depth=RECORD_DEPTH, reliability=ReliabilityPolicy.RELIABLE),
+    "reliable": QoSProfile(depth=RECORD_DEPTH, reliability=ReliabilityPolicy.RELIABLE),
+    "default": QoSProfile(depth=RECORD_DEPTH, reliability=ReliabilityPolicy.RELIABLE),
+    "clock": QoSProfile(depth=RECORD_DEPTH, reliability=ReliabilityPolicy.RELIABLE),
+    "latched": LATCHED_QOS,
+}
 
 PARAMS = (
     ParamSpec("namespaces", ["/usv"], "Vessel namespaces whose topics are recorded.", string_array=True),
@@ -78,8 +85,8 @@ class RecorderNode(Node):
         """Finish the bag (summary, metadata.yaml)."""
         self.writer.close()
         total = sum(self.counts.values())
-        rclpy.logging.get_logger(self.get_name()).info(f"bag closed: {total} messages, "
-                               f"{sum(1 for c in self.counts.values() if c)} of {len(self.counts)} topics")
+        print(f"[INFO] bag closed: {total} messages, "
+                               f"{sum(1 for c in self.counts.values() if c)} of {len(self.counts)} topics", flush=True)
 
 
 def main(args: list[str] | None = None) -> int:

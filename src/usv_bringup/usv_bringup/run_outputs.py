@@ -115,8 +115,12 @@ def run_log_from_graph(scenario: Any, sim_log: Path, bag: Path | None) -> Any:
                     continue
                 decisions[vid].append(AgentStep(key * 1e-9, vid, vessels[vid].states[k].copy(), [], [], d))
     goal_by = {vid: summary["goal_reached_by"].get(vid) for vid in namespaces}
+    from usv_sim.loop import make_agents
+    from usv_sim.world import World
+
+    agents = make_agents(scenario, World.from_scenario(scenario))  # their configurations, for the evaluator
     return RunLog(scenario, t, vessels, decisions, [], bool(summary["reached_goal"]), summary["time_to_goal_s"],
-                  goal_by, float(summary.get("wall_time_s") or 0.0), {})
+                  goal_by, float(summary.get("wall_time_s") or 0.0), agents)
 
 
 def write_outputs(scenario: Any, sim_log: Path, out_dir: Path, report: bool = True) -> dict[str, Any]:
@@ -127,7 +131,11 @@ def write_outputs(scenario: Any, sim_log: Path, out_dir: Path, report: bool = Tr
     bag = out_dir / BAG_FILE
     log = run_log_from_graph(scenario, sim_log, bag if bag.exists() else None)
     csv = write_trajectory(log, out_dir / "trajectory.csv")
-    metrics = compute_metrics(log, evaluate_encounters(csv, scenario.own.id))
+    # As usv_sim.cli.execute does for in-process runs: every pod-driven vessel's encounters evaluated.
+    encounters = {vid: evaluate_encounters(csv, log, vid) for vid in log.agents}
+    metrics = compute_metrics(log, encounters[scenario.own.id])
+    for vid, coop in metrics["cooperative"].items():
+        coop["encounters"] = encounters.get(vid, [])
     summary = json.loads(sim_log.with_suffix(".json").read_text())
     metrics["graph"] = {k: summary[k] for k in ("end_reason", "real_time_factor", "speed_ratio", "vessels")
                         if k in summary}

@@ -157,8 +157,8 @@ def main(args: list[str] | None = None) -> int:
         pass
     finally:
         if node is not None:
-            # The context is shut down by now (Ctrl-C): log without the rosout publisher.
-            rclpy.logging.get_logger(node.get_fully_qualified_name()).info(node.summary())
+            # The context is shut down by now (Ctrl-C), so no rosout: plain stdout, which the launcher prefixes.
+            print(f"[INFO] {node.summary()}", flush=True)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -83,6 +83,23 @@ def controller_for(scenario: str, vessel_id: str) -> tuple[FcsMpcConfig, ModelPa
     return build_cas_config(spec.cas, f"{loaded.source}: {spec.id}.cas", model).mpc, model
 
 
+def warm_up(controller: FcsMpc) -> float:
+    """
+    One throw-away decision with a target and an obstacle, so that the compiled kernels are loaded
+    before the first real state (otherwise the first answer can miss a lockstep deadline). Returns [s].
+    """
+    from usv_colregs.types import VesselState
+    from usv_model.dynamics import initial_state
+
+    from .obstacles import CircleObstacle
+
+    t0 = time.perf_counter()
+    state = initial_state(x=0.0, y=0.0, psi=0.0, u=5.0, n=40.0)
+    target = VesselState(300.0, 10.0, 3.14159, 5.0, 3.5, "warm-up")
+    controller.step(state, 0.0, [target], [CircleObstacle(100.0, 60.0, 20.0, "warm-up")], goal=(1000.0, 0.0))
+    return time.perf_counter() - t0
+
+
 class FcsMpcNode(Node):
     """One decision per control instant (see the module docstring)."""
 
@@ -91,6 +108,7 @@ class FcsMpcNode(Node):
         self.config = FcsMpcNodeConfig(**declare_parameters(self, PARAMS))
         mpc_config, model = controller_for(self.config.scenario, self.config.vessel_id)
         self.mpc_config = mpc_config
+        warm_up(FcsMpc(mpc_config, model))
         self.controller = FcsMpc(mpc_config, model)
         self.interval_s = float(mpc_config.control_interval_s)
         self.path_step_s = float(mpc_config.prediction_time_s) / max(1, int(mpc_config.prediction_steps))
@@ -237,8 +255,8 @@ def main(args: list[str] | None = None) -> int:
         pass
     finally:
         if node is not None:
-            # The context is shut down by now (Ctrl-C): log without the rosout publisher.
-            rclpy.logging.get_logger(node.get_fully_qualified_name()).info(node.summary())
+            # The context is shut down by now (Ctrl-C), so no rosout: plain stdout, which the launcher prefixes.
+            print(f"[INFO] {node.summary()}", flush=True)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

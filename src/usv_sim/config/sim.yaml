@@ -3,7 +3,7 @@
   ros__parameters:
     real_time_factor: 0.0        # 0.0 = lockstep: wait for the pod_cmd answering each state
     substeps: 2                  # RK4 steps per 0.1 s
-    lockstep_timeout_s: 1.0      # wall time to wait for a pod_cmd before a missed deadline
+    lockstep_timeout_s: 2.0      # wall time to wait for a pod_cmd before a missed deadline
     command_timeout_s: 3.0       # sim time without pod_cmd before the safe command (n = 0, delta = 0)
     startup_timeout_s: 120.0
     settle_s: 0.5

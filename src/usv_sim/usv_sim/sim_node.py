@@ -77,6 +77,9 @@ PARAMS = (
               string_array=True),
     ParamSpec("min_state_subscribers", 3, "Subscribers each vessel's state topic must have before t = 0 "
               "(tracker, colregs, fcsmpc).", 0, 100),
+    ParamSpec("odom_period_s", 0.1, "Period of odom at real-time pace (sim time) [s].", 0.1, 3600.0),
+    ParamSpec("lockstep_odom_period_s", 1.0, "Period of odom in lockstep (sim time) [s]: the graph's "
+              "message rate bounds the lockstep speed.", 0.1, 3600.0),
     ParamSpec("log_path", "", "Where to write the run log (.npz with a .json summary beside it); '' = none."),
     ParamSpec("progress_period_s", 10.0, "Sim time between progress log lines [s]; 0 = none.", 0.0, 1e6),
 )
@@ -95,6 +98,8 @@ class SimNodeConfig:
     settle_s: float
     wait_for_nodes: tuple[str, ...]
     min_state_subscribers: int
+    odom_period_s: float
+    lockstep_odom_period_s: float
     log_path: str
     progress_period_s: float
 
@@ -151,6 +156,10 @@ class SimNode(Node):
             io = _VesselIo(self, vessel, vessel.spec.namespace, steps)
             io.kick = self._kick
             self.io[vessel.id] = io
+        odom_period = self.config.odom_period_s if self.config.real_time_factor > 0.0 \
+            else self.config.lockstep_odom_period_s
+        self.odom_steps = max(1, round(odom_period / OUTPUT_STEP_S))
+        self._report_buffer: list = []
         self.n_max = math.floor(self.scenario.duration_s / OUTPUT_STEP_S + 1e-9) + 1
         self.i = 0
         self.goal_by: dict[str, float | None] = {vid: None for vid in self.io}
@@ -316,13 +325,21 @@ class SimNode(Node):
     def _step_world(self) -> None:
         reports = self.world.step()
         self.i += 1
-        self._publish_clock()
         t = self.world.t
         at_instant = any(self.i % io.interval_steps == 0 for io in self.io.values())
-        self._publish_reports(reports, control_instant=at_instant)
-        for io in self.io.values():
-            io.odom_pub.publish(to_ros(Odometry, msgfields.odometry_fields(
-                io.vessel.state, t, f"{io.ns.strip('/')}/base_link")))
+        lockstep = self._pace is None
+        # Lockstep: /clock and the report batch once per control instant (sim time jumps; each batch holds
+        # every report since the last instant with its own stamp), so that the graph's message rate, not
+        # the 0.1 s world step, bounds the speed. Real time: every step.
+        self._report_buffer.extend(reports)
+        if at_instant or not lockstep:
+            self._publish_clock()
+            self._publish_reports(self._report_buffer, control_instant=at_instant)
+            self._report_buffer = []
+        if self.i % self.odom_steps == 0:
+            for io in self.io.values():
+                io.odom_pub.publish(to_ros(Odometry, msgfields.odometry_fields(
+                    io.vessel.state, t, f"{io.ns.strip('/')}/base_link")))
         self._record()
         if self.config.progress_period_s and t + 1e-9 >= self.next_progress:
             self.next_progress += self.config.progress_period_s
@@ -373,7 +390,7 @@ class SimNode(Node):
         t = self.world.t
         for vid, io in self.io.items():
             others = [r for r in reports if r.id != vid]
-            if others or control_instant:
+            if others or control_instant:  # an empty batch marks a control instant (tracker sync)
                 io.reports_pub.publish(to_ros(TargetTrackArray, report_array_fields(others, t)))
 
     def _record(self) -> None:
