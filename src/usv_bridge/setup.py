@@ -6,7 +6,9 @@ from setuptools import find_packages, setup
 PACKAGE = "usv_bridge"
 
 # Console scripts that `ros2 run usv_bridge <name>` finds; each is a thin main() in a *_node.py module.
-CONSOLE_SCRIPTS: list[str] = []
+CONSOLE_SCRIPTS: list[str] = [
+    "mavlink_bridge_node = usv_bridge.mavlink_bridge_node:main",
+]
 
 setup(
     name=PACKAGE,
