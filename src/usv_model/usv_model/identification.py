@@ -17,7 +17,9 @@ Two stages:
    coefficients are estimated freely and reported as a consistency check.
 
    Discretisation. The paper's Euler form, eq. (10), replaces y' by (y(k+1) - y(k))/h; at 10 Hz with
-   m22/d22 = 0.28 s and m33/d33 = 0.18 s this misreads d/m by about 16 %. We use instead the
+   m22/d22 = 0.28 s and m33/d33 = 0.18 s this misreads d/m of a free decay by about 16 %
+   ((1 - exp(-a h))/h instead of a), and on the 10/10 zig-zag from rest it still biases the sway and
+   yaw coefficients by 1.5-6 % (noise-free). We use instead the
    *modulating-function* (integral) form, which is exact in continuous time: each equation is
    multiplied by a smooth window w(t) = sin^4(pi t / T_w) on [0, T_w] and integrated, and because w
    and w' vanish at both ends, integration by parts moves every derivative onto the known window::
@@ -54,17 +56,20 @@ from .trial import MIN_SAMPLES, Trial
 
 #: Names of the identified parameters, in the order of the ``--json`` output.
 IDENTIFIED = ("m11", "d11", "m22", "d22", "m33", "d33", "omega_n", "zeta", "gain_k")
-#: Condition number (of the column-normalised regressor) above which a regression warns.
-COND_WARN = 1.0e3
+#: Condition number (of the column-normalised regressor) above which a regression warns. The 10/10
+#: zig-zag from rest gives 20-180; a zig-zag entered at speed gives about 500 in surge.
+COND_WARN = 300.0
 #: Condition number above which a regression is treated as singular (unexciting data).
 COND_FAIL = 1.0e8
 #: Default modulating-window length [s]: longer than the sway/yaw time constants, short against a
 #: zig-zag half-cycle, so the rows still see the transients that separate damping from inertia.
 DEFAULT_WINDOW_S = 4.0
+#: Fewest modulating windows a trial must span.
+MIN_WINDOWS = 3
 #: Relative sample-period jitter above which a trial is resampled to a uniform grid.
 MAX_JITTER = 0.01
-#: Largest RK4 step of the output-error simulation [s].
-OE_MAX_STEP_S = 0.02
+#: Largest RK4 step of the output-error simulation [s] (RK4 at 0.05 s is exact to < 1e-4 % here).
+OE_MAX_STEP_S = 0.05
 #: Floor of the output-error residual scales, relative to each output's spread (noise-free data).
 OE_SCALE_FLOOR = 1.0e-4
 #: Output-error passes: the first weights outputs by their spread, later ones by the residual RMS.
@@ -502,6 +507,12 @@ def identify(trial: Trial, prior: ModelParams | None = None, refine: bool = True
     if len(trial) < MIN_SAMPLES:
         raise IdentificationError(f"{trial.source}: too short: {len(trial)} samples (at least {MIN_SAMPLES})")
     trial = _uniform(trial.validated())
+    if not (math.isfinite(window_s) and window_s > 0.0):
+        raise IdentificationError(f"window_s must be > 0, got {window_s!r}")
+    if trial.duration_s < MIN_WINDOWS * window_s:
+        raise IdentificationError(
+            f"{trial.source}: too short: {trial.duration_s:.1f} s, identification needs at least "
+            f"{MIN_WINDOWS * window_s:g} s ({MIN_WINDOWS} modulating windows of {window_s:g} s)")
     if np.ptp(trial.delta_cmd) <= 0.0 or np.ptp(trial.delta) < math.radians(0.5):
         raise IdentificationError(
             f"{trial.source}: unexciting data: the propulsion angle command (column 'delta_cmd_rad') "
@@ -521,9 +532,11 @@ def identify(trial: Trial, prior: ModelParams | None = None, refine: bool = True
     if refine:
         from scipy.optimize import least_squares
 
-        for _ in range(OE_PASSES):
-            sol = least_squares(oe.residuals, x, method="trf", diff_step=1e-7, xtol=1e-10, ftol=1e-10,
-                                gtol=1e-10, max_nfev=100 * x.size)
+        for k in range(OE_PASSES):
+            # the first pass only has to find the residual scales; the last one converges tightly
+            tol = 1e-10 if k == OE_PASSES - 1 else 1e-6
+            sol = least_squares(oe.residuals, x, method="trf", diff_step=1e-7, xtol=tol, ftol=tol,
+                                gtol=tol, max_nfev=100 * x.size)
             if not np.all(np.isfinite(sol.x)):
                 raise IdentificationError(f"{trial.source}: output-error refinement diverged: {sol.message}")
             x = sol.x
