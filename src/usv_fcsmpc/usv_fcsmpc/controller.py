@@ -18,8 +18,10 @@ Control set, eq. (14)-(16)
     The current values are always a candidate.
 Prediction
     Each candidate's command is held over the prediction time t_p (15 s) and integrated with the same
-    usv_model kernels the simulator runs (classic RK4 of eq. 3, 6-8 with exact command ramps), at
-    ``integration_step_s`` (0.1 s); nominal model, no disturbance (the controller does not know it).
+    usv_model kernels the simulator runs (classic RK4 of eq. 3, 6-8 with exact command ramps;
+    :func:`usv_model.dynamics.predict_held_samples`) at ``integration_step_s`` = 0.25 s: the issue allows
+    a step above 0.1 s when the end point stays within 0.5 m of RK4 at 0.01 s, and 0.25 s stays within
+    0.04 m (tested). Nominal model, no disturbance (the controller does not know it).
 f1, eq. (17)
     theta is the absolute angle, wrapped to [0, pi], between the predicted heading psi_p at the *end*
     of the prediction and the navigation angle from the predicted end position to the goal.
@@ -27,9 +29,23 @@ f2, eq. (18)
     do_i is the minimum clearance over the whole prediction to every static obstacle (circles expanded
     by R_USV + R_obst, eq. 25; polygons: distance to the boundary minus R_USV, negative inside) and
     every target, predicted at constant course and speed over the same times (expanded by R_USV + the
-    target's radius). Between clearance samples (``safety_sample_s``) the relative motion is taken as
-    linear and its exact closest approach is used. Only values below d_r count; otherwise do_i = d_max,
-    and d_max defaults to d_r (200 m), so f2 = min(d_r, clearance).
+    target's radius). Between clearance samples (``safety_sample_s``, 0.5 s) the relative motion is
+    taken as linear and its exact closest approach is used. Only values below d_r count; otherwise
+    do_i = d_max, and d_max defaults to d_r (200 m), so f2 = min(d_r, clearance).
+    *Look-ahead (an addition to the paper, ``safety_lookahead_m``, 0 switches it off):* do_i is also
+    bounded by max(0, clearance of the straight continuation of the predicted end course over ground,
+    ``safety_lookahead_m`` = d_r long, to the static obstacles). Without it, a minimum over the
+    prediction (or the end-point distance) always grows when the boat slows down while it approaches
+    anything within d_r, and with beta = 2 against zeta = 0.25 slowing beats turning: measured with the
+    literal eq. (18), the boat meets a 30 m circle 300 m dead ahead (or one whose edge is 26 m clear of
+    its track) by slowing to 0.5 m/s and stopping ~35 m short, never passing. The ray makes a heading
+    that points at an obstacle score 0 whatever the speed, so the boat turns instead. The ray does not
+    enter eq. (19) or the collision test.
+Stand-on targets
+    A target whose encounter has ``risk`` and role STAND_ON (LCS, or being overtaken) is left out of f2
+    until in extremis, 0 < TCPA <= ``stand_on_extremis_tcpa_s`` (15 s = t_p), so that the own ship keeps
+    its course and speed (Rule 17(a)(i)) and acts alone only when the CPA is inside its prediction
+    (Rule 17(a)(ii), (b)). Every other target (SF, give-way) is in f2 throughout.
 Eq. (19)
     V_p is the predicted speed sqrt(u^2 + v^2) at the end of the prediction; V-dot is the model's
     deceleration at n = 0 from that speed, d11 V / m11 (eq. 6 without thrust), hence
@@ -38,6 +54,9 @@ Eq. (19)
 f3, eq. (20)
     Active when at least one encounter has ``risk`` (eq. 13, judged by the COLREGs layer) and is HO or
     RCS; then f3 = delta_i - delta for delta_i > delta, else 0, with delta the current command delta_r.
+    As written, eq. (20) rewards every further starboard step, so while the risk holds the command
+    ratchets by delta_dot Dt per decision towards delta_m (the paper's Fig. 15(d) reaches 24-30 deg);
+    measured in an exact head-on at 11 m/s the boat turns ~115 deg to starboard before eq. (13) clears.
 f4, f5
     f4 = delta_m - |delta_i| with the candidate's command; f5 = V_p as in eq. (19).
 Normalisation, eq. (23)
