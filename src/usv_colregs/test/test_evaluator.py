@@ -255,3 +255,31 @@ def test_cpa_is_where_the_vessels_open_not_at_a_later_approach():
     assert first.cpa_t_s == pytest.approx(10.0, abs=0.11)
     assert first.cpa_distance_m == pytest.approx(math.hypot(250.0, 20.0), abs=1.1)
     assert second.onset_t_s > 100.0 and second.cpa_distance_m < 100.0
+
+
+def test_stand_on_speed_change_is_not_a_port_turn():
+    # LCS stand-on that only speeds up (no course change) while the give-way target acts: Rule 17
+    # fails for departing, but not under 17(c)
+    own = track(0.0, 0.0, 0.0, 10.0, speed_changes=[(8.0, 13.0)])
+    tv = track(300.0, -300.0, 90.0, 10.0, turns=[(4.0, 60.0)])
+    r17 = only(evaluate_trajectory(run(own, TV1=tv))).verdict("17")
+    assert r17.verdict == "fail" and "17(c)" not in r17.evidence and "speed +30 %" in r17.evidence
+
+
+def test_head_on_target_still_ahead_at_the_cpa_is_no_pass_not_a_wrong_side():
+    # the target turns away and opens while still ahead: port-to-port is not judged, the starboard
+    # turn passes Rule 14
+    own = track(0.0, 0.0, 0.0, 10.0, turns=[(21.0, 10.0)])
+    tv = track(900.0, 0.0, 180.0, 10.0, turns=[(21.0, 180.0)], rate_deg_s=30.0)
+    v = only(evaluate_trajectory(run(own, TV1=tv)))
+    assert v.situation == Situation.HO
+    r14 = v.verdict("14")
+    assert r14.verdict == "pass" and "no pass within the encounter" in r14.evidence, r14
+
+
+def test_wide_pass_beyond_dcpa_max_needs_no_substantial_action():
+    # at risk from t = 24.6 s (range 500 m, DCPA 290 m); an 8 deg turn opens the pass beyond 300 m
+    own = track(0.0, 0.0, 0.0, 10.0, turns=[(27.0, 8.0)])
+    v = only(evaluate_trajectory(run(own, TV1=track(900.0, -290.0, 180.0, 10.0))))
+    assert v.situation == Situation.HO and v.cpa_distance_m >= 300.0
+    assert v.verdict("8").verdict == "pass" and "beyond DCPA_max" in v.verdict("8").evidence

@@ -62,6 +62,10 @@ class ColregsConfig:
     max_action_delay_s : float
         ... or within this time of the risk onset [s] (5 s: five FCS-MPC control intervals), so that a
         target first seen late is not held against the own ship.
+    encounter_merge_gap_s : float
+        Evaluator: successive risk episodes of one target separated by less than this [s] are one
+        encounter even if the vessels opened in between (5 s: a course wobble of two nearly parallel
+        vessels makes TCPA flicker through 0).
     stand_on_course_tol_deg : float
         Rule 17(a)(i): the stand-on vessel keeps her course within this [deg] (10).
     stand_on_speed_tol_frac : float
@@ -88,6 +92,7 @@ class ColregsConfig:
     action_onset_speed_frac: float = 0.1
     early_action_lead_s: float = 15.0
     max_action_delay_s: float = 5.0
+    encounter_merge_gap_s: float = 5.0
     stand_on_course_tol_deg: float = 10.0
     stand_on_speed_tol_frac: float = 0.2
     in_extremis_range_m: float = 100.0
@@ -106,7 +111,7 @@ class ColregsConfig:
         non_negative = ("own_radius_m", "near_miss_m", "min_acceptable_m", "action_onset_course_deg",
                         "action_onset_speed_frac", "stand_on_course_tol_deg", "stand_on_speed_tol_frac",
                         "in_extremis_range_m", "in_extremis_tcpa_s", "head_on_course_tol_deg",
-                        "max_action_delay_s")
+                        "max_action_delay_s", "encounter_merge_gap_s")
         for name in positive:
             if getattr(self, name) <= 0.0:
                 raise ColregsInputError(f"ColregsConfig.{name}: must be > 0, got {getattr(self, name)!r}")

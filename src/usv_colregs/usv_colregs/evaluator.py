@@ -11,7 +11,8 @@ Per target the run is cut into encounters:
 * A risk episode is a maximal run of samples at risk by eq. (13) (same classification as the live
   :class:`~usv_colregs.encounter.EncounterTracker`). Successive episodes belong to one encounter as long
   as TCPA stays > 0 in the gap (the vessels have not yet passed: the risk only lapsed, e.g. because the
-  give-way vessel's manoeuvre opened the DCPA); the situation and role are those at the first onset.
+  give-way vessel's manoeuvre opened the DCPA), or while the lapse is shorter than
+  ``encounter_merge_gap_s``; the situation and role are those at the first onset.
 * The encounter runs from its onset until the vessels open (TCPA <= 0) after its last risky sample (at
   the latest the next encounter's onset or the end of the run); its CPA is the sample of minimum centre
   distance in that span, clearance = distance - both radii.
@@ -26,7 +27,9 @@ starts at least ``early_action_lead_s`` before the CPA or within ``max_action_de
 
 Verdicts (``pass`` / ``fail`` / ``n/a``), each with a sentence of evidence:
 
-* Rule 8 (give-way, or a stand-on vessel that acted): readily apparent; for give-way also early.
+* Rule 8 (give-way, or a stand-on vessel that acted): readily apparent; for give-way also early. A
+  give-way vessel whose CPA distance ends up >= ``dcpa_max_m`` passes Rules 8 and 16 whatever it did
+  (the risk was marginal and no risk of collision remained).
 * Rule 13 (OT): the overtaking vessel (own or target) keeps clear: min clearance >= ``min_acceptable_m``.
 * Rule 14 (HO): the own ship's first departure is to starboard and she makes none to port before the CPA,
   and the target is on her port side at the CPA (port-to-port pass).
@@ -200,15 +203,16 @@ def _align(own: VesselTrack, other: VesselTrack) -> tuple[np.ndarray, np.ndarray
     return ia, ib
 
 
-def _encounter_starts(risk: np.ndarray, tcpa: np.ndarray) -> list[int]:
-    """Onset indices of encounters (see the module docstring: lapses with TCPA > 0 are merged)."""
+def _encounter_starts(risk: np.ndarray, tcpa: np.ndarray, t: np.ndarray, merge_gap_s: float) -> list[int]:
+    """Onset indices of encounters (module docstring: lapses with TCPA > 0 or short ones are merged)."""
     r = risk.astype(np.int8)
     onsets = np.flatnonzero(np.diff(np.concatenate(([0], r))) == 1)
     ends = np.flatnonzero(np.diff(np.concatenate((r, [0]))) == -1) + 1  # exclusive
     starts: list[int] = []
     prev_end = None
     for on, end in zip(onsets.tolist(), ends.tolist(), strict=True):
-        if prev_end is not None and (tcpa[prev_end:on] > 0.0).all():
+        if prev_end is not None and ((tcpa[prev_end:on] > 0.0).all()
+                                     or t[on] - t[prev_end - 1] < merge_gap_s):
             prev_end = end
             continue
         starts.append(on)
@@ -284,12 +288,16 @@ def _evaluate_window(p: _Pair, tid: str, k0: int, k_end: int, cfg: ColregsConfig
     verdicts: dict[str, RuleVerdict] = {}
 
     # Rule 8
+    # a pass beyond DCPA_max (plus both radii) left no risk of collision: no substantial action needed
+    wide_pass = float(p.dist[k_cpa]) >= cfg.dcpa_max_m
+    wide = (f"; passed {float(p.dist[k_cpa]):.0f} m off, beyond DCPA_max {cfg.dcpa_max_m:g} m"
+            if wide_pass else "")
     if give_way:
-        ok = apparent and early
+        ok = (apparent and early) or wide_pass
         verdicts["8"] = RuleVerdict("8", PASS if ok else FAIL, (
             f"{what}; {when} (needs >= {cfg.action_course_deg:g} deg or >= "
             f"{100 * cfg.action_speed_frac:g} %, started >= {cfg.early_action_lead_s:g} s before the CPA "
-            f"or <= {cfg.max_action_delay_s:g} s after the onset)"))
+            f"or <= {cfg.max_action_delay_s:g} s after the onset){wide}"))
     elif man.start_t_s is not None and role == Role.STAND_ON:
         verdicts["8"] = RuleVerdict("8", PASS if apparent else FAIL,
                                     f"stand-on vessel acted: {what}; {when}; must be readily apparent")
@@ -308,23 +316,26 @@ def _evaluate_window(p: _Pair, tid: str, k0: int, k_end: int, cfg: ColregsConfig
 
     # Rule 14
     if sit == Situation.HO:
-        port_first = (k_start is not None and dcourse[k_start] < 0.0)
-        port_any = float(dcourse.min()) < -cfg.action_onset_course_deg
+        onset_c = cfg.action_onset_course_deg
+        k_turn = _first(np.abs(dcourse) > onset_c)
+        first_port = k_turn is not None and dcourse[k_turn] < 0.0
+        stbd, port = max(0.0, man.max_course_change_deg), max(0.0, -man.min_course_change_deg)
         beta_cpa = float(res.bearing[k_cpa])
-        port_to_port = math.pi < beta_cpa < 2 * math.pi
+        # the target passes to one side when, at the CPA, it is out of the head and stern sectors
+        passing = abs(math.sin(beta_cpa)) >= math.sin(cfg.head_sector_rad)
+        side = ("port side" if math.sin(beta_cpa) < 0.0 else "starboard side") if passing else \
+            "ahead or astern: no pass within the encounter"
         reasons = []
-        if k_start is None or abs(man.max_course_change_deg) <= cfg.action_onset_course_deg:
+        if stbd <= onset_c:
             reasons.append("no alteration to starboard")
-        if port_first or port_any:
-            reasons.append(f"altered to port ({-man.min_course_change_deg:.1f} deg)")
-        if not port_to_port:
-            reasons.append("target on the own starboard side at the CPA (bearing "
-                           f"{math.degrees(beta_cpa):.0f} deg)")
-        ev = (f"max starboard alteration {man.max_course_change_deg:.1f} deg, max port "
-              f"{-man.min_course_change_deg:.1f} deg; bearing of the target at the CPA "
-              f"{math.degrees(beta_cpa):.0f} deg ({'port' if port_to_port else 'starboard'} side)")
-        verdicts["14"] = RuleVerdict("14", FAIL if reasons else PASS, ev + ("; " + "; ".join(reasons)
-                                                                            if reasons else ""))
+        if port > onset_c:
+            reasons.append(f"altered to port by {port:.1f} deg" + (" first" if first_port else ""))
+        if passing and math.sin(beta_cpa) > 0.0:
+            reasons.append("passed starboard to starboard")
+        ev = (f"max alteration to starboard {stbd:.1f} deg, to port {port:.1f} deg; at the CPA the target "
+              f"bore {math.degrees(beta_cpa):.0f} deg ({side})")
+        verdicts["14"] = RuleVerdict("14", FAIL if reasons else PASS,
+                                     ev + ("; " + "; ".join(reasons) if reasons else ""))
     else:
         verdicts["14"] = RuleVerdict("14", NA, "not a head-on situation")
 
@@ -355,38 +366,45 @@ def _evaluate_window(p: _Pair, tid: str, k0: int, k_end: int, cfg: ColregsConfig
     # Rule 16
     if give_way:
         well_clear = clearance >= cfg.min_acceptable_m
-        ok = apparent and early and well_clear
+        ok = (apparent and early and well_clear) or wide_pass
         verdicts["16"] = RuleVerdict("16", PASS if ok else FAIL, (
             f"{what}; {when}; clearance at the CPA {clearance:.1f} m (keep well clear: >= "
-            f"{cfg.min_acceptable_m:g} m)"))
+            f"{cfg.min_acceptable_m:g} m){wide}"))
     else:
         verdicts["16"] = RuleVerdict("16", NA, "own ship is not the give-way vessel")
 
     # Rule 17
     if role == Role.STAND_ON:
+
+        def extremis_at(k: int) -> bool:
+            return float(p.dist[k]) <= cfg.in_extremis_range_m or (
+                0.0 < float(res.tcpa[k]) <= cfg.in_extremis_tcpa_s
+                and abs(float(res.dcpa[k])) < cfg.in_extremis_range_m)
+
+        def described(j: int, what: str) -> str:
+            k = k0 + j
+            return (f"{what} at {_fmt_t(float(p.t[k]))} (course {dcourse[j]:+.1f} deg, speed "
+                    f"{100 * dspeed[j]:+.0f} %), range {float(p.dist[k]):.0f} m, TCPA "
+                    f"{float(res.tcpa[k]):.1f} s, DCPA {float(res.dcpa[k]):.0f} m")
+
         departed = ((np.abs(dcourse) > cfg.stand_on_course_tol_deg)
                     | (np.abs(dspeed) > cfg.stand_on_speed_tol_frac))
         k_dep = _first(departed)
-        if k_dep is None:
+        k_port = _first(dcourse < -cfg.stand_on_course_tol_deg) if sit == Situation.LCS else None
+        if k_port is not None and not extremis_at(k0 + k_port):
+            verdicts["17"] = RuleVerdict("17", FAIL, described(k_port, "altered to port") + "; for a vessel "
+                                         "on the own port side (Rule 17(c))")
+        elif k_dep is None:
             verdicts["17"] = RuleVerdict("17", PASS, (
                 f"kept course within {max_course:.1f} deg and speed within {100 * max_speed:.0f} % until "
                 f"the CPA ({_fmt_t(t_cpa)})"))
         else:
             k = k0 + k_dep
-            rng_k, tcpa_k, dcpa_k = float(p.dist[k]), float(res.tcpa[k]), float(res.dcpa[k])
-            extremis = rng_k <= cfg.in_extremis_range_m or (
-                0.0 < tcpa_k <= cfg.in_extremis_tcpa_s and abs(dcpa_k) < cfg.in_extremis_range_m)
             tc_dev, ts_dev = _deviation(p.tc[: k + 1], p.ts[: k + 1], k0)
             target_acted = bool(((np.abs(tc_dev) > cfg.action_onset_course_deg)
                                  | (np.abs(ts_dev) > cfg.action_onset_speed_frac)).any())
-            to_port = float(dcourse[k_dep]) < 0.0
-            head = (f"departed at {_fmt_t(float(p.t[k]))} (course {dcourse[k_dep]:+.1f} deg, speed "
-                    f"{100 * dspeed[k_dep]:+.0f} %), range {rng_k:.0f} m, TCPA {tcpa_k:.1f} s, DCPA "
-                    f"{dcpa_k:.0f} m")
-            if sit == Situation.LCS and to_port and not extremis:
-                verdicts["17"] = RuleVerdict("17", FAIL, head + "; altered to port for a vessel on the own "
-                                             "port side (Rule 17(c))")
-            elif extremis:
+            head = described(k_dep, "departed")
+            if extremis_at(k):
                 verdicts["17"] = RuleVerdict("17", PASS, head + "; in extremis (Rule 17(b))")
             elif not target_acted:
                 verdicts["17"] = RuleVerdict("17", PASS,
@@ -465,7 +483,7 @@ def evaluate_trajectory(path_or_table: str | Path | Trajectory, own_id: str | No
         if io.size == 0:
             raise TrajectoryError(f"{traj.source}: vessels {own_id!r} and {tid!r} share no sample times")
         pair = _Pair(own, tgt, io, it, cfg.own_radius_m, float(radii.get(tid, DEFAULT_RADIUS_M)), cfg)
-        starts = _encounter_starts(pair.res.risk, pair.res.tcpa)
+        starts = _encounter_starts(pair.res.risk, pair.res.tcpa, pair.t, cfg.encounter_merge_gap_s)
         if not starts:
             k = int(np.argmin(pair.dist))
             clr = float(pair.clear[k])
