@@ -143,7 +143,7 @@ def run_benchmark(decisions: int = 200, reference_decisions: int = 20,
 
     Keys: ``paper_set``, ``large_set``, ``reference`` (each ``candidates``, ``median_ms``, ``p99_ms``,
     ``decisions``), ``speedup_vs_reference``, and ``reference_agrees`` (fraction of the reference's
-    decisions whose command equals the controller's on the same world).
+    decisions, warm-up included, whose command equals the controller's on the same world).
     """
     report: dict[str, object] = {}
     pw = paper_worlds()
@@ -166,18 +166,21 @@ def run_benchmark(decisions: int = 200, reference_decisions: int = 20,
     large = Timing(c_large, _time(decide_large, lw, decisions, progress, "large_set"))
     report["large_set"] = large.as_dict()
 
+    answers: list[tuple[World, float, float]] = []
+
     def decide_ref(w: World) -> object:
-        return reference_decision(w.state, 0.0, w.targets, w.obstacles, w.goal, (), PAPER_CONFIG)
+        out = reference_decision(w.state, 0.0, w.targets, w.obstacles, w.goal, (), PAPER_CONFIG)
+        answers.append((w, out[1], out[2]))
+        return out
 
     ref = Timing(c_paper, _time(decide_ref, pw, reference_decisions, progress, "reference"))
     report["reference"] = ref.as_dict()
     report["speedup_vs_reference"] = round(float(np.median(ref.times_s) / np.median(paper.times_s)), 1)
     agree = 0
-    for w in pw:
-        d = decide_paper(w)
-        _, dr, nr = reference_decision(w.state, 0.0, w.targets, w.obstacles, w.goal, (), PAPER_CONFIG)
+    for w, dr, nr in answers:
+        d = mpc.step(w.state, 0.0, w.targets, w.obstacles, w.goal, ())
         agree += int(abs(dr - d.delta_cmd) < 1e-12 and abs(nr - d.n_cmd) < 1e-12)
-    report["reference_agrees"] = agree / len(pw)
+    report["reference_agrees"] = round(agree / len(answers), 3)
     return report
 
 
