@@ -8,8 +8,9 @@ Frame: NED earth frame (x north, y east) [m], courses clockwise from north [rad]
 * beta_T = bearing of O from T's bow, clockwise, in [0, 2 pi)          (where O lies as seen from T)
 * psi_TO = psi_T - psi_O wrapped to [0, 2 pi)                          (relative course)
 
-Regions by beta (the paper's Fig. 10 draws the bow at 90 deg, so its boundaries {67.5, 112.5, 202.5,
-337.5} deg are these minus 90 deg, wrapped; all values are parameters of ``ColregsConfig``):
+Regions by beta. The paper's Fig. 10 draws the bow at 90 deg, so its boundaries {67.5, 112.5, 202.5,
+337.5} deg minus 90 deg, wrapped, give the bow-relative {337.5, 22.5, 112.5, 247.5} deg used here (the
+half-widths are ``ColregsConfig.head_sector_deg`` and ``abaft_beam_deg``):
 
 * R1 head sector  |beta| <= 22.5 deg                  (paper's {67.5, 112.5}; Rule 14(c) enlarged)
 * R2 starboard    22.5 deg < beta < 112.5 deg
@@ -18,7 +19,8 @@ Regions by beta (the paper's Fig. 10 draws the bow at 90 deg, so its boundaries 
 * R4 port         247.5 deg < beta < 337.5 deg
 
 The same sectors are applied to beta_T (the own ship as seen from the target). "Side" of an angle is
-+1 (starboard, 0 < beta < 180 deg), -1 (port, 180 < beta < 360 deg) or 0 (on the fore-and-aft line).
++1 (starboard, 0 < beta < 180 deg), -1 (port, 180 < beta < 360 deg) or 0 (on the fore-and-aft line,
+dead ahead or dead astern, to within ``ANGLE_EPS_RAD``).
 
 Definition, evaluated in this order (the first branch that holds decides):
 
