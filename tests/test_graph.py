@@ -11,7 +11,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from graph_support import in_process, require_private_network, run_graph, situations, verdicts
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
@@ -36,7 +35,7 @@ def topic_loop_metrics(name: str, out: Path) -> dict:
 
     original = vessels.CasAgent.decide
 
-    def decide(self, t, state, own, obstacles):  # noqa: ANN001, ANN202 - a test-only wrapper
+    def decide(self, t, state, own, obstacles):
         state = state.copy()
         state[7] = 0.0  # usv_model.dynamics.DELTA_DOT: not a field of usv_msgs/OwnShipState
         return original(self, t, state, own, obstacles)
@@ -136,7 +135,7 @@ def test_bag_reads_with_mcap_ros2_support(runs: dict) -> None:
         assert n == summary.statistics.message_count
 
 
-def _scenario(name: str):  # noqa: ANN202
+def _scenario(name: str):
     from usv_sim.scenario import load_scenario
 
     return load_scenario(name)

@@ -17,8 +17,8 @@ from geometry_msgs.msg import PointStamped
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
-from usv_model.base_node import InputGate, ParamSpec, declare_parameters, steady_timer
-from usv_model.conversions import LATCHED_QOS, STATE_QOS, to_ros
+from usv_model.base_node import INPUT_QOS, InputGate, ParamSpec, declare_parameters, steady_timer
+from usv_model.conversions import LATCHED_QOS, to_ros
 from usv_model.msgfields import header_fields, own_ship_state_problems
 from usv_msgs.msg import OwnShipState
 
@@ -29,6 +29,8 @@ PARAMS = (
               "= the scenario goal."),
     ParamSpec("arrival_radius_m", 20.0, "Distance at which a waypoint counts as reached [m].", 0.1, 1e5),
     ParamSpec("check_period_s", 0.1, "Wall time between arrival checks [s].", 0.001, 10.0),
+    ParamSpec("republish_period_s", 1.0, "Wall time between re-publications of the current goal (latched "
+              "anyway; a heartbeat for subscribers that lost it) [s]; 0 = never.", 0.0, 3600.0),
 )
 
 
@@ -41,6 +43,7 @@ class TaskNodeConfig:
     waypoints: tuple[float, ...]
     arrival_radius_m: float
     check_period_s: float
+    republish_period_s: float
 
 
 def waypoints_for(config: TaskNodeConfig) -> list[tuple[float, float]]:
@@ -76,8 +79,10 @@ class TaskNode(Node):
         self.position: tuple[float, float] | None = None
         self.gate = InputGate(self, "state")
         self.pub = self.create_publisher(PointStamped, "goal", LATCHED_QOS)
-        self.create_subscription(OwnShipState, "state", self.on_state, STATE_QOS)
+        self.create_subscription(OwnShipState, "state", self.on_state, INPUT_QOS)
         self._timer = steady_timer(self, self.config.check_period_s, self._on_timer)
+        if self.config.republish_period_s > 0.0:
+            self._heartbeat = steady_timer(self, self.config.republish_period_s, self._publish)
         self._publish()
 
     def on_state(self, msg: OwnShipState) -> None:

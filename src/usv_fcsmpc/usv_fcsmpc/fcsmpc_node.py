@@ -26,8 +26,16 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from usv_colregs.msgfields import encounter_array_problems, encounters_from_array
-from usv_model.base_node import InputGate, ParamSpec, declare_parameters, gate_summary, steady_timer
-from usv_model.conversions import COMMAND_QOS, DEFAULT_QOS, LATCHED_QOS, RELIABLE_QOS, STATE_QOS, to_ros
+from usv_model.base_node import (
+    INPUT_QOS,
+    LATCHED_INPUT_QOS,
+    InputGate,
+    ParamSpec,
+    declare_parameters,
+    gate_summary,
+    steady_timer,
+)
+from usv_model.conversions import COMMAND_QOS, DEFAULT_QOS, RELIABLE_QOS, to_ros
 from usv_model.msgfields import (
     own_ship_state_problems,
     pod_command_fields,
@@ -128,11 +136,11 @@ class FcsMpcNode(Node):
         self.cmd_pub = self.create_publisher(PodCommand, "pod_cmd", COMMAND_QOS)
         self.status_pub = self.create_publisher(CasStatus, "cas/status", DEFAULT_QOS)
         self.path_pub = self.create_publisher(Path, "cas/predicted_path", DEFAULT_QOS)
-        self.create_subscription(ObstacleArray, "obstacles", self.on_obstacles, LATCHED_QOS)
-        self.create_subscription(PointStamped, "goal", self.on_goal, LATCHED_QOS)
+        self.create_subscription(ObstacleArray, "obstacles", self.on_obstacles, LATCHED_INPUT_QOS)
+        self.create_subscription(PointStamped, "goal", self.on_goal, LATCHED_INPUT_QOS)
         self.create_subscription(TargetTrackArray, "targets", self.on_targets, RELIABLE_QOS)
         self.create_subscription(EncounterArray, "encounters", self.on_encounters, RELIABLE_QOS)
-        self.create_subscription(OwnShipState, "state", self.on_state, STATE_QOS)
+        self.create_subscription(OwnShipState, "state", self.on_state, INPUT_QOS)
         self._work = steady_timer(self, 1e-4, self._on_work, autostart=False)
         self._sync = steady_timer(self, 0.01, self._on_sync)
         self._watchdog = self.create_timer(self.interval_s, self._on_watchdog)  # ROS time (sim time)

@@ -20,8 +20,17 @@ from typing import Any
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.timer import Timer
 
+#: Subscriptions of the depth-1 topics (state, pod_cmd) as their consumers create them: compatible with
+#: the depth-1 publishers, but a reader queue of 10, so that a bad message from another writer arriving
+#: together with the good one cannot push the good one out before the callback validates both.
+INPUT_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE)
+#: Subscriptions of the latched topics (goal, obstacles): transient local like their publishers, with a
+#: queue of 10 for the same reason (a bad late message must not displace the latched good one).
+LATCHED_INPUT_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
+                               durability=DurabilityPolicy.TRANSIENT_LOCAL)
 #: Throttle of the "dropped a bad message" warnings [s of wall time].
 BAD_INPUT_LOG_THROTTLE_S = 5.0
 

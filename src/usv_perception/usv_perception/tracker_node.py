@@ -20,8 +20,15 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
-from usv_model.base_node import InputGate, ParamSpec, declare_parameters, gate_summary, steady_timer
-from usv_model.conversions import RELIABLE_QOS, STATE_QOS, to_ros
+from usv_model.base_node import (
+    INPUT_QOS,
+    InputGate,
+    ParamSpec,
+    declare_parameters,
+    gate_summary,
+    steady_timer,
+)
+from usv_model.conversions import RELIABLE_QOS, to_ros
 from usv_model.msgfields import own_ship_state_problems, stamp_nanoseconds, stamp_seconds
 from usv_msgs.msg import OwnShipState, TargetTrackArray
 
@@ -81,7 +88,7 @@ class TrackerNode(Node):
         self.reports_gate = InputGate(self, "ais/reports")
         self.pub = self.create_publisher(TargetTrackArray, "targets", RELIABLE_QOS)
         self.create_subscription(TargetTrackArray, "ais/reports", self.on_reports, RELIABLE_QOS)
-        self.create_subscription(OwnShipState, "state", self.on_state, STATE_QOS)
+        self.create_subscription(OwnShipState, "state", self.on_state, INPUT_QOS)
         self._work = steady_timer(self, 1e-4, self._on_work, autostart=False)
         self._watch = steady_timer(self, 0.01, self._on_watch)
 

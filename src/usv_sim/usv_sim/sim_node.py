@@ -39,10 +39,16 @@ from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 
 from usv_model import dynamics as dyn
-from usv_model.base_node import InputGate, ParamSpec, declare_parameters, gate_summary, steady_timer
+from usv_model.base_node import (
+    INPUT_QOS,
+    InputGate,
+    ParamSpec,
+    declare_parameters,
+    gate_summary,
+    steady_timer,
+)
 from usv_model.conversions import (
     CLOCK_QOS,
-    COMMAND_QOS,
     DEFAULT_QOS,
     LATCHED_QOS,
     RELIABLE_QOS,
@@ -122,7 +128,7 @@ class _VesselIo:
         self.safe_stops = 0
         self.commands_applied = 0
         self.safe_active = False
-        node.create_subscription(PodCommand, f"{self.ns}/pod_cmd", self.on_pod_cmd, COMMAND_QOS)
+        node.create_subscription(PodCommand, f"{self.ns}/pod_cmd", self.on_pod_cmd, INPUT_QOS)
         self.kick: Any = None
         self.now_sim = lambda: 0.0
 
@@ -433,12 +439,18 @@ class SimNode(Node):
         if self._pace is not None:
             self._pace.cancel()
         summary = self.summary(reason)
-        self.get_logger().info(f"run ended ({reason}) at t = {self.world.t:.1f} s; "
+        print(f"[INFO] run ended ({reason}) at t = {self.world.t:.1f} s; "
                                f"{gate_summary(io.gate for io in self.io.values())}; summary "
-                               f"{json.dumps(summary['vessels'])}")
+                               f"{json.dumps(summary['vessels'])}", flush=True)
         if self.config.log_path:
             self.write_log(Path(self.config.log_path), summary)
-        self.finished.set_result(reason)
+        if not self.finished.done():
+            self.finished.set_result(reason)
+
+    def interrupted(self) -> None:
+        """Ctrl-C: end the run where it is (the log is written as at a normal end)."""
+        if self.phase not in ("done", "startup"):
+            self._finish("interrupted")
 
     def write_log(self, path: Path, summary: dict[str, Any]) -> None:
         """Write the 0.1 s states of every vessel (``.npz``) and the summary (``.json``)."""
@@ -469,7 +481,8 @@ def main(args: list[str] | None = None) -> int:
         if node.finished.done() and node.finished.result() == "startup timeout":
             status = 3
     except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        if node is not None:
+            node.interrupted()
     except ValueError as exc:  # ScenarioError, bad parameters: one line, no traceback
         print(f"sim_node: {exc}", flush=True)
         status = 2
