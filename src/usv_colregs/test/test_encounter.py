@@ -321,3 +321,28 @@ def test_tracker_records_equal_normally_built_encounters():
         assert type(e) is Encounter and hash(e) == hash(s) and repr(e) == repr(s)
     with pytest.raises(AttributeError):
         fast[0].risk = False
+
+
+def test_tracker_release_hold_bridges_a_short_lapse_only_when_configured():
+    own = VesselState(0.0, 0.0, 0.0, 10.0, id="OV")
+    rcs = collision(45, 20)[1]
+    lcs = collision(315, 20)[1]
+    opening = VesselState(-400.0, 0.0, math.pi, 10.0, id="TV")
+    exact = EncounterTracker()
+    held = EncounterTracker(ColregsConfig(risk_release_hold_s=3.0))
+    for tracker in (exact, held):
+        assert tracker.assess(own, [rcs], 0.0)[0].situation == RCS
+        assert tracker.assess(own, [opening], 1.0)[0].situation == SF
+        assert tracker.onset_time("TV") is None
+    assert exact.assess(own, [lcs], 2.0)[0].situation == LCS  # fresh onset
+    assert held.assess(own, [lcs], 2.0)[0].situation == RCS   # lapse of 2 s < 3 s: same encounter
+    assert held.onset_time("TV") == 0.0
+    assert held.assess(own, [opening], 3.0)[0].situation == SF
+    assert held.assess(own, [lcs], 9.0)[0].situation == LCS   # 7 s after: a new encounter
+
+
+def test_tracker_keeps_an_encounter_across_calls_spaced_wider_than_the_hold():
+    tracker = EncounterTracker(ColregsConfig(risk_release_hold_s=0.5))
+    own = VesselState(0.0, 0.0, 0.0, 10.0, id="OV")
+    assert tracker.assess(own, [collision(45, 20)[1]], 0.0)[0].situation == RCS
+    assert tracker.assess(own, [collision(315, 20)[1]], 1.0)[0].situation == RCS  # continuously at risk

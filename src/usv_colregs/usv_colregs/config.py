@@ -38,6 +38,10 @@ class ColregsConfig:
         90 + abaft_beam <= beta <= 270 - abaft_beam (paper: 22.5 deg, R3 = [112.5, 247.5] deg).
     head_on_course_tol_deg : float
         Rule 14(a) "reciprocal or nearly reciprocal courses": |relative course - 180 deg| <= this.
+    risk_release_hold_s : float
+        EncounterTracker: a target at risk again within this time [s] of its last risky assessment
+        keeps its remembered situation and role (0.0, the default, is the paper's and the issue's
+        "until the risk clears" exactly).
     own_radius_m : float
         Own-ship radius for clearances [m] (L/2 = 3.51 m).
     near_miss_m : float
@@ -83,6 +87,7 @@ class ColregsConfig:
     head_sector_deg: float = 22.5
     abaft_beam_deg: float = 22.5
     head_on_course_tol_deg: float = 22.5
+    risk_release_hold_s: float = 0.0
     own_radius_m: float = OWN_RADIUS_M
     near_miss_m: float = 7.0
     min_acceptable_m: float = 30.0
@@ -111,7 +116,7 @@ class ColregsConfig:
         non_negative = ("own_radius_m", "near_miss_m", "min_acceptable_m", "action_onset_course_deg",
                         "action_onset_speed_frac", "stand_on_course_tol_deg", "stand_on_speed_tol_frac",
                         "in_extremis_range_m", "in_extremis_tcpa_s", "head_on_course_tol_deg",
-                        "max_action_delay_s", "encounter_merge_gap_s")
+                        "max_action_delay_s", "encounter_merge_gap_s", "risk_release_hold_s")
         for name in positive:
             if getattr(self, name) <= 0.0:
                 raise ColregsInputError(f"ColregsConfig.{name}: must be > 0, got {getattr(self, name)!r}")

@@ -343,22 +343,30 @@ class EncounterTracker:
     Targets outside the detection area are not assessed (left out of :meth:`assess`'s result) and
     forgotten, as are targets absent from a call. A call with ``t`` earlier than the previous one (a
     restarted run or a time jump back) clears the memory first.
+
+    ``ColregsConfig.risk_release_hold_s`` (default 0.0: exactly "until the risk clears") optionally
+    bridges short lapses: a target at risk again within that many seconds of its last risky call resumes
+    its remembered situation and role (useful where the give-way manoeuvre itself pushes |DCPA| just over
+    DCPA_max and back).
     """
 
     def __init__(self, config: ColregsConfig | None = None) -> None:
         self.config = config or ColregsConfig()
-        self._memory: dict[str, tuple[int, int, float]] = {}
+        # target id -> (situation, role, onset time, time last at risk)
+        self._memory: dict[str, tuple[int, int, float, float]] = {}
         self._last_t: float | None = None
+        self._prev_call_t: float | None = None
 
     def reset(self) -> None:
         """Forget every target."""
         self._memory.clear()
         self._last_t = None
+        self._prev_call_t = None
 
     def onset_time(self, target_id: str) -> float | None:
         """Time of the current risk onset of ``target_id`` [s], or None when it is not at risk."""
         entry = self._memory.get(target_id)
-        return None if entry is None else entry[2]
+        return entry[2] if entry is not None and entry[3] == self._prev_call_t else None
 
     def _check_call(self, target_ids: Sequence[str], t: float) -> None:
         if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t):
@@ -369,21 +377,32 @@ class EncounterTracker:
             raise ColregsInputError(f"targets: duplicate target id {dup!r}")
         if self._last_t is not None and t < self._last_t:
             self._memory.clear()
+            self._prev_call_t = None
         self._last_t = float(t)
 
     def _apply_memory(self, res: EncounterArrays, target_ids: Sequence[str], t: float) -> EncounterArrays:
         situation = res.situation.copy()
         role = res.role.copy()
-        memory: dict[str, tuple[int, int, float]] = {}
+        hold = self.config.risk_release_hold_s
+        t = float(t)
+        prev_t = self._prev_call_t
+        memory: dict[str, tuple[int, int, float, float]] = {}
+        risky_ids = set()
         for i in np.flatnonzero(res.risk).tolist():
             tid = target_ids[i]
-            entry = self._memory.get(tid)
-            if entry is None:
-                entry = (int(situation[i]), int(role[i]), float(t))
-            else:
-                situation[i], role[i] = entry[0], entry[1]
-            memory[tid] = entry
+            risky_ids.add(tid)
+            e = self._memory.get(tid)
+            if e is not None and (e[3] == prev_t or t - e[3] <= hold):  # the same encounter goes on
+                situation[i], role[i] = e[0], e[1]
+                memory[tid] = (e[0], e[1], e[2], t)
+            else:  # a risk onset: classify now and remember
+                memory[tid] = (int(situation[i]), int(role[i]), t, t)
+        if hold > 0.0:  # a lapse shorter than the hold does not end an encounter
+            for tid, e in self._memory.items():
+                if tid not in risky_ids and t - e[3] <= hold:
+                    memory[tid] = e
         self._memory = memory
+        self._prev_call_t = t
         return dataclasses.replace(res, situation=situation, role=role)
 
     def assess_arrays(self, own: VesselState, target_ids: Sequence[str], target_x, target_y, target_course,
