@@ -118,3 +118,12 @@ def test_bad_params_file_is_one_line_exit_2(capsys, tmp_path):
     bad.write_text("model:\n  m11: -3.0\n")
     assert main(["maneuver", "turning", "--delta-deg", "10", "--rpm", "2860", "--params", str(bad)]) == 2
     _one_line_error(capsys, "p.yaml", "m11")
+
+
+def test_maneuver_turning_at_the_table1_surge_picks_the_thruster_speed(capsys):
+    argv = ["maneuver", "turning", "--delta-deg", "10", "--surge-mps", "5.48", "--json"]
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    data = json.loads(captured.out)
+    assert data["surge_mps"] == pytest.approx(5.48, abs=1e-6)
+    assert "r/min" in captured.err

@@ -150,3 +150,15 @@ def test_zigzag_with_the_paper_disturbance_drifts_but_still_measures():
     calm = zigzag_test(10.0, 2860.0, duration_s=200.0)
     rough = zigzag_test(10.0, 2860.0, duration_s=200.0, disturbance="paper")
     assert math.isfinite(rough.period_s) and rough.period_s != calm.period_s
+
+
+def test_steady_turn_on_the_model_kernels_matches_the_independent_solution():
+    from usv_model.maneuvers import steady_turn, thruster_speed_for_turning_surge
+
+    p = ModelParams()
+    expected = analytic_steady_turn(math.radians(10.0), 2860.0 / 60.0, p)
+    assert steady_turn(10.0, 2860.0, p) == pytest.approx(expected, rel=1e-9)
+    rpm = thruster_speed_for_turning_surge(10.0, 5.48, p)
+    assert steady_turn(10.0, rpm, p)[0] == pytest.approx(5.48, rel=1e-10)
+    with pytest.raises(ManeuverError, match="no thruster speed"):
+        thruster_speed_for_turning_surge(10.0, 12.0, p)

@@ -53,7 +53,14 @@ def _load_params(path: str | None):
 
 def _add_maneuver_options(p: argparse.ArgumentParser, duration: float) -> None:
     p.add_argument("--delta-deg", type=float, required=True, help="propulsion angle command [deg]")
-    p.add_argument("--rpm", type=float, required=True, help="thruster speed [r/min]")
+    if duration > 400.0:
+        p.add_argument("--rpm", type=float, required=True, help="thruster speed [r/min]")
+    else:
+        speed = p.add_mutually_exclusive_group(required=True)
+        speed.add_argument("--rpm", type=float, help="thruster speed [r/min]")
+        speed.add_argument("--surge-mps", type=float,
+                           help="instead of --rpm: the thruster speed whose steady turning surge is this "
+                                "[m/s] (Table 1 quotes 5.48 m/s)")
     p.add_argument("--duration-s", type=float, default=duration,
                    help=f"run length [s] (default {duration:g})")
     p.add_argument("--sample-hz", type=float, default=10.0, help="sample rate of the trial [Hz] (default 10)")
@@ -122,11 +129,16 @@ def _maneuver_common(args: argparse.Namespace, result, command: str) -> int:
 
 def run_turning(args: argparse.Namespace) -> int:
     """Run ``usv-cas maneuver turning``."""
-    from .maneuvers import turning_test
+    from .maneuvers import thruster_speed_for_turning_surge, turning_test
 
     try:
+        params = _load_params(args.params)
+        if args.rpm is None:
+            args.rpm = thruster_speed_for_turning_surge(args.delta_deg, args.surge_mps, params)
+            print(f"thruster speed for a steady turning surge of {args.surge_mps} m/s: {args.rpm:.3f} r/min",
+                  file=sys.stderr)
         result = turning_test(args.delta_deg, args.rpm, duration_s=args.duration_s,
-                              params=_load_params(args.params), disturbance=args.disturbance,
+                              params=params, disturbance=args.disturbance,
                               sample_hz=args.sample_hz)
         return _maneuver_common(args, result, "turning")
     except (UsvModelError, OSError) as exc:

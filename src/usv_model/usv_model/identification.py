@@ -32,11 +32,20 @@ Two stages:
    start; windows overlap. It is a linear filter applied to both sides of the ODE (a state-variable
    filter in disguise), so it keeps the paper's linear-in-parameters regression and its RLS.
 
+   Coupling. The paper estimates each MISO subsystem with its Coriolis coefficient free
+   (``coupling="free"``). In sway, u r and tau_v are nearly collinear (they differ by the small d22 v),
+   so with noisy data that regression breaks down; by default (``coupling="structured"``) surge is
+   estimated freely and the Coriolis terms of sway and yaw are then written with the masses already
+   found. Noise-free, both are unbiased (< 0.3 %); with the issue's noise the structured RLS is still
+   biased by tens of percent in m22, m33, d33, omega_n, zeta, which is what stage 2 removes.
+
 2. Output-error refinement (default). Equation-error RLS is biased by noise on its regressors
    (errors in variables); the cure is to simulate the model over the trial with the same RK4 kernels
    as everything else (:func:`usv_model.dynamics.simulate_series`), driven by the recorded command
-   delta_cmd and thruster speed n, and to fit the simulated u, v, r, delta to the measured ones with
-   ``scipy.optimize.least_squares`` (log-parameters, starting from the RLS estimate).
+   delta_cmd and thruster speed n, and to fit the simulated u, v, r, delta and heading psi to the
+   measured ones with ``scipy.optimize.least_squares`` (log-parameters, starting from the RLS
+   estimate). The initial u, v, r, delta and a heading offset are estimated with the parameters, and
+   a second pass weights each output by its residual RMS (maximum likelihood for white noise).
 
 Fit quality is the NRMSE of each output: RMS(simulated - measured) / std(measured).
 """

@@ -25,6 +25,10 @@ from .dynamics import (
     PSI,
     STATE_SIZE,
     Disturbance,
+    R,
+    U,
+    V,
+    derivatives,
     initial_state,
     rk4_step,
     steady_surge_speed,
@@ -173,6 +177,56 @@ def fit_circle(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
     sol, *_ = np.linalg.lstsq(a, b, rcond=None)
     xc, yc = 0.5 * sol[0], 0.5 * sol[1]
     return float(xc), float(yc), float(math.sqrt(sol[2] + xc * xc + yc * yc))
+
+
+def steady_turn(delta_deg: float, rpm: float, params: ModelParams | None = None
+                ) -> tuple[float, float, float]:
+    """
+    Steady turning state (u [m/s], v [m/s], r [rad/s]) under a held command, solved on the model.
+
+    Solves u' = v' = r' = 0 of the model's own right-hand side (:func:`usv_model.dynamics.derivatives`,
+    eq. 6-7) with the steering gear settled at delta = K delta_r (eq. 8) and the thruster at ``rpm``.
+    """
+    from scipy.optimize import root
+
+    params = params or ModelParams()
+    p = params.to_array()
+    n = rpm / 60.0
+    delta_r = math.radians(delta_deg)
+    s = initial_state(delta=params.gain_k * delta_r, n=n, params=params)
+    out = np.empty(ODE_SIZE)
+
+    def rates(x: np.ndarray) -> np.ndarray:
+        s[U], s[V], s[R] = x
+        derivatives(s, delta_r, n, 0.0, p, 0, out)
+        return out[[U, V, R]].copy()
+
+    u0 = steady_surge_speed(n, params)
+    sol = root(rates, [u0, 0.0, 0.0], method="hybr", tol=1e-13)
+    if not np.all(np.abs(rates(sol.x)) < 1e-9):
+        raise ManeuverError(f"no steady turn found for {delta_deg} deg at {rpm} r/min: {sol.message}")
+    return float(sol.x[0]), float(sol.x[1]), float(sol.x[2])
+
+
+def thruster_speed_for_turning_surge(delta_deg: float, surge_mps: float, params: ModelParams | None = None
+                                     ) -> float:
+    """
+    Thruster speed [r/min] at which the steady surge in a turn at ``delta_deg`` is ``surge_mps`` [m/s].
+
+    (Table 1 quotes the steady turning surge, 5.48 m/s, not the thruster speed.)
+    """
+    from scipy.optimize import brentq
+
+    params = params or ModelParams()
+    top = params.n_max_rps * 60.0
+
+    def error(rpm: float) -> float:
+        return steady_turn(delta_deg, rpm, params)[0] - surge_mps
+
+    if not 0.0 < surge_mps < steady_turn(delta_deg, top, params)[0]:
+        raise ManeuverError(f"no thruster speed up to {top:g} r/min gives a steady turning surge of "
+                            f"{surge_mps} m/s at {delta_deg} deg")
+    return float(brentq(error, 1e-3 * top, top, xtol=1e-10))
 
 
 def turning_test(delta_deg: float, rpm: float, duration_s: float = 300.0, params: ModelParams | None = None,
