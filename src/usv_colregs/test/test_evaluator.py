@@ -283,3 +283,22 @@ def test_wide_pass_beyond_dcpa_max_needs_no_substantial_action():
     v = only(evaluate_trajectory(run(own, TV1=track(900.0, -290.0, 180.0, 10.0))))
     assert v.situation == Situation.HO and v.cpa_distance_m >= 300.0
     assert v.verdict("8").verdict == "pass" and "beyond DCPA_max" in v.verdict("8").evidence
+
+
+def test_overtaking_close_aboard_fails_rule_13():
+    own = track(0.0, 0.0, 0.0, 12.0)
+    tv = track(150.0, 12.0, 0.0, 4.0)
+    v = only(evaluate_trajectory(run(own, TV1=tv)))
+    assert (v.situation, v.role) == (Situation.OT, Role.GIVE_WAY)
+    r13 = v.verdict("13")
+    assert r13.verdict == "fail" and "own ship" in r13.evidence
+    assert v.clearance_class == "near_miss"  # 12 m apart, 4.98 m clear
+
+
+def test_being_overtaken_judges_the_target_under_rule_13_and_own_under_17():
+    own = track(0.0, 0.0, 0.0, 4.0)
+    tv = track(-150.0, 60.0, 0.0, 12.0)
+    v = only(evaluate_trajectory(run(own, TV1=tv)))
+    assert (v.situation, v.role) == (Situation.OT, Role.STAND_ON)
+    assert v.verdict("13").verdict == "pass" and "target TV1" in v.verdict("13").evidence
+    assert v.verdict("17").verdict == "pass"

@@ -307,9 +307,9 @@ def _evaluate_window(p: _Pair, tid: str, k0: int, k_end: int, cfg: ColregsConfig
     # Rule 13
     if sit == Situation.OT:
         overtaker = "own ship" if give_way else f"target {tid}"
-        ok = float(p.clear[k0:k_end].min()) >= cfg.min_acceptable_m
+        ok = float(p.clear[k0:k_over].min()) >= cfg.min_acceptable_m
         verdicts["13"] = RuleVerdict("13", PASS if ok else FAIL, (
-            f"overtaking vessel ({overtaker}) kept {float(p.clear[k0:k_end].min()):.1f} m clear "
+            f"overtaking vessel ({overtaker}) kept {float(p.clear[k0:k_over].min()):.1f} m clear "
             f"(minimum acceptable {cfg.min_acceptable_m:g} m)"))
     else:
         verdicts["13"] = RuleVerdict("13", NA, "not an overtaking situation")
