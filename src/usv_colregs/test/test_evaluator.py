@@ -302,3 +302,22 @@ def test_being_overtaken_judges_the_target_under_rule_13_and_own_under_17():
     assert (v.situation, v.role) == (Situation.OT, Role.STAND_ON)
     assert v.verdict("13").verdict == "pass" and "target TV1" in v.verdict("13").evidence
     assert v.verdict("17").verdict == "pass"
+
+
+def test_evaluator_onset_agrees_with_the_live_tracker():
+    from usv_colregs.encounter import EncounterTracker
+    from usv_colregs.types import VesselState
+
+    own = track(0.0, 0.0, 0.0, 10.0, turns=[(6.0, 60.0)])
+    tv = track(300.0, 300.0, 270.0, 10.0)
+    v = only(evaluate_trajectory(run(own, TV1=tv)))
+    tracker = EncounterTracker()
+    seen = []
+    for k in range(own["t"].size):
+        o = VesselState(own["x"][k], own["y"][k], own["course"][k], own["speed"][k], 3.51, "OV")
+        t = VesselState(tv["x"][k], tv["y"][k], tv["course"][k], tv["speed"][k], 3.51, "TV1")
+        for enc in tracker.assess(o, [t], float(own["t"][k])):  # empty once beyond 500 m
+            if enc.risk:
+                seen.append((float(own["t"][k]), enc.situation, enc.role))
+    assert seen[0][0] == pytest.approx(v.onset_t_s)
+    assert {(s, r) for _, s, r in seen} == {(v.situation, v.role)}
