@@ -103,6 +103,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        help="RLS forgetting factor in (0, 1] (default 1)")
     ident.add_argument("--prior", metavar="YAML", help="parameters supplying L, k_T and the limits")
     ident.add_argument("--namespace", default=None, help="vessel namespace in a bag, e.g. /usv")
+    ident.add_argument("--compare", metavar="YAML",
+                       help="reference parameters: also print each identified one's error against them [%%]")
     ident.set_defaults(func=run_identify)
 
 
@@ -166,6 +168,7 @@ def run_identify(args: argparse.Namespace) -> int:
 
     try:
         prior = _load_params(args.prior)
+        reference = _load_params(args.compare) if args.compare else None
         trial = read_trial(args.trial, namespace=args.namespace)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", IllConditionedWarning)
@@ -192,8 +195,13 @@ def run_identify(args: argparse.Namespace) -> int:
         print(f"identified from {trial.source} ({len(result.trial)} samples, "
               f"{result.trial.duration_s:.1f} s, "
               f"{'RLS + output-error refinement' if result.refined else 'RLS only'})")
+        names = {"K": "gain_k"}
         for key in ("m11", "d11", "m22", "d22", "m33", "d33", "omega_n", "zeta", "K"):
-            print(f"  {key:8s} {summary[key]:12.6g}")
+            line = f"  {key:8s} {summary[key]:12.6g}"
+            if reference is not None:
+                ref = getattr(reference, names.get(key, key))
+                line += f"   reference {ref:12.6g}   error {100.0 * (summary[key] / ref - 1.0):+9.4f} %"
+            print(line)
         print("  NRMSE   " + ", ".join(f"{k} {v:.4f}" for k, v in result.nrmse.items()))
         print("  condition numbers " + ", ".join(f"{k} {v:.3g}" for k, v in result.condition_numbers.items()))
         v = validation.summary()

@@ -79,7 +79,7 @@ def plot_zigzag(result: ZigZagResult, path: str | Path) -> Path:
     tr = result.trial
     fig, ax = _figure(2, 1, (11.0, 7.0))
     top = ax[0, 0]
-    top.plot(tr.t, np.degrees(tr.delta_cmd), "--", label="delta_r [deg]")
+    top.plot(tr.t, np.degrees(tr.delta_cmd), "--", label="delta_cmd (setpoint) [deg]")
     top.plot(tr.t, np.degrees(tr.delta), label="delta [deg]")
     top.plot(tr.t, np.degrees(tr.psi - tr.psi[0]), label="heading change [deg]")
     top.set_xlabel("t [s]")
