@@ -12,13 +12,13 @@ own_ship:
 vessels:
   - id: TV
     behavior: cas
-    position: {east: 700.0, north: 250.0}
-    course_deg: 260.0
+    position: {east: 612.9, north: 62.5}
+    course_deg: 274.2
     speed_mps: 6.0
-    goal: {east: 80.0, north: 160.0, radius_m: 20.0}
-  - {id: DO1, position: {east: 1100.0, north: -20.0}, course_deg: 330.0, speed_mps: 10.0, radius_m: 3.51}
-  - {id: DO2, position: {east: 1400.0, north: 150.0}, course_deg: 320.0, speed_mps: 10.0, radius_m: 3.51}
-  - {id: DO3, position: {east: 1700.0, north: 900.0}, course_deg: 240.0, speed_mps: 7.0, radius_m: 3.51}
+    goal: {east: 80.0, north: 200.0, radius_m: 20.0}
+  - {id: DO1, position: {east: 1207.4, north: -582.4}, course_deg: 339.3, speed_mps: 10.0, radius_m: 3.51}
+  - {id: DO2, position: {east: 946.2, north: -832.7}, course_deg: 12.8, speed_mps: 10.0, radius_m: 3.51}
+  - {id: DO3, position: {east: 121.8, north: 294.2}, course_deg: 66.9, speed_mps: 7.0, radius_m: 3.51}
 static_obstacles:
   # coastline south of the basin, approximated by circumcircles (eq. 26)
   - {type: circle, id: coast-S1, east: 250.0, north: -260.0, radius_m: 300.0}

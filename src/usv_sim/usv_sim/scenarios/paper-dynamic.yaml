@@ -15,12 +15,12 @@ own_ship:
   speed_mps: 0.0
   goal: {east: 1050.0, north: 1050.0, radius_m: 20.0}
 vessels:
-  - {id: DO1, position: {east: 796.0, north: -60.0}, course_deg: 315.0, speed_mps: 11.0, radius_m: 3.51}
-  - {id: DO2, position: {east: -123.0, north: 1043.0}, course_deg: 135.0, speed_mps: 11.0, radius_m: 3.51}
-  - {id: DO3, position: {east: 1485.0, north: 1480.0}, course_deg: 225.0, speed_mps: 10.0, radius_m: 3.51}
+  - {id: DO1, position: {east: 281.2, north: -97.5}, course_deg: 322.5, speed_mps: 11.0, radius_m: 3.51}
+  - {id: DO2, position: {east: -529.6, north: 519.2}, course_deg: 117.3, speed_mps: 11.0, radius_m: 3.51}
+  - {id: DO3, position: {east: 1120.0, north: 1223.1}, course_deg: 222.4, speed_mps: 10.0, radius_m: 3.51}
 static_obstacles:
   - {type: random_circles, count: 30, radius_m: [10.0, 60.0], east: [0.0, 1100.0], north: [0.0, 1100.0],
-     seed: 7, clear_of: [[50.0, 50.0], [1050.0, 1050.0]], clear_radius_m: 80.0}
+     seed: 20, clear_of: [[50.0, 50.0], [1050.0, 1050.0]], clear_radius_m: 80.0}
 disturbance: none
 target_reports: exact
 seed: 0

@@ -15,7 +15,7 @@ own_ship:
 vessels: []
 static_obstacles:
   - {type: random_circles, count: 30, radius_m: [10.0, 60.0], east: [0.0, 1100.0], north: [0.0, 1100.0],
-     seed: 7, clear_of: [[50.0, 50.0], [1050.0, 1050.0]], clear_radius_m: 80.0}
+     seed: 20, clear_of: [[50.0, 50.0], [1050.0, 1050.0]], clear_radius_m: 80.0}
 disturbance: none
 target_reports: exact
 seed: 0
