@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from typing import Any, TextIO
 
@@ -61,6 +62,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     be.set_defaults(func=bench.run)
 
 
+def _quiet_broken_pipe() -> None:
+    """The reader went away (``usv-cas evaluate RUN --json | head``): stop writing, no traceback."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+
+
 def _fail(command: str, message: str) -> int:
     print(f"usv-cas {command}: {message}", file=sys.stderr)
     return 2
@@ -85,10 +92,12 @@ def _evaluate(args: argparse.Namespace) -> int:
         return _fail("evaluate", str(exc))
     except ImportError as exc:
         return _fail("evaluate", f"{args.run}: reading bags needs usv_bringup and rosbags ({exc})")
-    if args.json:
-        print(json.dumps([v.to_dict() for v in verdicts], indent=2))
-    else:
-        print(format_table(verdicts) if verdicts else "no other vessels in the run")
+    text = (json.dumps([v.to_dict() for v in verdicts], indent=2) if args.json
+            else format_table(verdicts) if verdicts else "no other vessels in the run")
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:
+        _quiet_broken_pipe()
     return 0
 
 
@@ -166,7 +175,11 @@ def _colregs(args: argparse.Namespace) -> int:
         config = ColregsConfig(**overrides)
     except ColregsError as exc:
         return _fail("colregs", str(exc))
-    bad, first = run_colregs(sys.stdin, sys.stdout, config)
+    try:
+        bad, first = run_colregs(sys.stdin, sys.stdout, config)
+    except BrokenPipeError:
+        _quiet_broken_pipe()
+        return 0
     if bad:
         return _fail("colregs", f"{bad} bad input line(s); first: {first}")
     return 0
