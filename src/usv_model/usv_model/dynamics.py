@@ -131,21 +131,32 @@ def pod_forces(delta: float, n: float, p: np.ndarray) -> tuple[float, float, flo
 
 
 @njit(inline="always")
+def hull_coefficients(p: np.ndarray) -> tuple[float, float, float, float, float, float, float, float, float]:
+    """
+    The constant ratios of eq. (6): (m22/m11, d11/m11, m11/m22, d22/m22, (m11-m22)/m33, d33/m33, m11,
+    m22, m33), computed once per prediction by the fast kernels (the divisions are most of the cost).
+    """
+    m11 = p[P_M11]
+    m22 = p[P_M22]
+    m33 = p[P_M33]
+    return (m22 / m11, p[P_D11] / m11, m11 / m22, p[P_D22] / m22, (m11 - m22) / m33, p[P_D33] / m33,
+            m11, m22, m33)
+
+
+@njit(inline="always")
 def hull_rates_cs(cos_psi: float, sin_psi: float, u: float, v: float, r: float, tau_u: float, tau_v: float,
-                  tau_r: float, t: float, p: np.ndarray, disturbance: int
+                  tau_r: float, t: float, k: tuple, disturbance: int
                   ) -> tuple[float, float, float, float, float, float]:
     """
     Kinematics eq. (3) and kinetics eq. (6) (eq. 27 with the ``PAPER`` disturbance) of the hull.
 
     Returns (x', y', psi', u', v', r') for the heading given by its cosine and sine, body velocities
-    ``u, v`` [m/s], ``r`` [rad/s] and control forces ``tau_*`` [N, N m] at time ``t`` [s].
+    ``u, v`` [m/s], ``r`` [rad/s] and control forces ``tau_*`` [N, N m] at time ``t`` [s]; ``k`` is
+    :func:`hull_coefficients` of the packed parameters.
     """
-    m11 = p[P_M11]
-    m22 = p[P_M22]
-    m33 = p[P_M33]
-    f_u = (m22 / m11) * v * r - (p[P_D11] / m11) * u
-    f_v = -(m11 / m22) * u * r - (p[P_D22] / m22) * v
-    f_r = ((m11 - m22) / m33) * u * v - (p[P_D33] / m33) * r
+    f_u = k[0] * v * r - k[1] * u
+    f_v = -k[2] * u * r - k[3] * v
+    f_r = k[4] * u * v - k[5] * r
     if disturbance == 1:
         b_u, b_v, b_r = paper_disturbance_forces(t)
         keep = 1.0 - UNCERTAINTY_FRACTION
@@ -156,14 +167,15 @@ def hull_rates_cs(cos_psi: float, sin_psi: float, u: float, v: float, r: float, 
         tau_v += b_v
         tau_r += b_r
     return (u * cos_psi - v * sin_psi, u * sin_psi + v * cos_psi, r,
-            f_u + tau_u / m11, f_v + tau_v / m22, f_r + tau_r / m33)
+            f_u + tau_u / k[6], f_v + tau_v / k[7], f_r + tau_r / k[8])
 
 
 @njit(inline="always")
 def hull_rates(psi: float, u: float, v: float, r: float, tau_u: float, tau_v: float, tau_r: float, t: float,
                p: np.ndarray, disturbance: int) -> tuple[float, float, float, float, float, float]:
     """:func:`hull_rates_cs` at heading ``psi`` [rad]."""
-    return hull_rates_cs(math.cos(psi), math.sin(psi), u, v, r, tau_u, tau_v, tau_r, t, p, disturbance)
+    return hull_rates_cs(math.cos(psi), math.sin(psi), u, v, r, tau_u, tau_v, tau_r, t, hull_coefficients(p),
+                         disturbance)
 
 
 #: Largest heading increment [rad] rotated by the series of :func:`rotate_heading` (beyond: libm).
@@ -420,6 +432,7 @@ def predict_held_samples(s0: np.ndarray, delta_cmd: np.ndarray, n_cmd: np.ndarra
             n0 = n_end
         nend[j] = n0
     lever = 0.5 * p[P_L]
+    kh = hull_coefficients(p)
     for i in range(c):
         a = di[i]
         b = ni[i]
@@ -437,21 +450,21 @@ def predict_held_samples(s0: np.ndarray, delta_cmd: np.ndarray, n_cmd: np.ndarra
             t = t0 + k * h
             thr = thrust[b, k, 0]
             tv = thr * gsin[a, k, 0]
-            k1 = hull_rates_cs(cpsi, spsi, u, v, r, thr * gcos[a, k, 0], tv, tv * lever, t, p, disturbance)
+            k1 = hull_rates_cs(cpsi, spsi, u, v, r, thr * gcos[a, k, 0], tv, tv * lever, t, kh, disturbance)
             thr = thrust[b, k, 1]
             tv = thr * gsin[a, k, 1]
             c2, s2 = rotate_heading(cpsi, spsi, half * k1[2])
             k2 = hull_rates_cs(c2, s2, u + half * k1[3], v + half * k1[4], r + half * k1[5],
-                               thr * gcos[a, k, 1], tv, tv * lever, t + half, p, disturbance)
+                               thr * gcos[a, k, 1], tv, tv * lever, t + half, kh, disturbance)
             tv = thr * gsin[a, k, 2]
             c3, s3 = rotate_heading(cpsi, spsi, half * k2[2])
             k3 = hull_rates_cs(c3, s3, u + half * k2[3], v + half * k2[4], r + half * k2[5],
-                               thr * gcos[a, k, 2], tv, tv * lever, t + half, p, disturbance)
+                               thr * gcos[a, k, 2], tv, tv * lever, t + half, kh, disturbance)
             thr = thrust[b, k, 2]
             tv = thr * gsin[a, k, 3]
             c4, s4 = rotate_heading(cpsi, spsi, h * k3[2])
             k4 = hull_rates_cs(c4, s4, u + h * k3[3], v + h * k3[4], r + h * k3[5],
-                               thr * gcos[a, k, 3], tv, tv * lever, t + h, p, disturbance)
+                               thr * gcos[a, k, 3], tv, tv * lever, t + h, kh, disturbance)
             x += sixth * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
             y += sixth * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
             dpsi = sixth * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2])
