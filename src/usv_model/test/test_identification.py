@@ -11,6 +11,7 @@ from usv_model.errors import IdentificationError
 from usv_model.identification import (
     IDENTIFIED,
     IllConditionedWarning,
+    ResampledTrialWarning,
     identify,
     recursive_least_squares,
     relative_errors,
@@ -166,3 +167,16 @@ def test_identified_params_keep_the_given_length_and_thrust_coefficient(clean_fi
     result = clean_fit
     assert result.params.length_m == TRUTH.length_m and result.params.k_thrust == TRUTH.k_thrust
     assert set(result.summary()) >= {*[n for n in IDENTIFIED if n != "gain_k"], "K", "nrmse"}
+
+
+def test_irregular_sampling_is_resampled_with_a_warning_and_keeps_the_hull_parameters():
+    fine = zigzag_test(10.0, 2860.0, duration_s=300.0, sample_hz=100.0).trial
+    rng = np.random.default_rng(0)
+    idx = np.cumsum(rng.integers(8, 13, size=3500))
+    names = ("t", "x", "y", "psi", "u", "v", "r", "delta", "delta_cmd", "n")
+    irregular = replace(fine, **{n: getattr(fine, n)[idx[idx < len(fine)]] for n in names})
+    with pytest.warns(ResampledTrialWarning, match="resampled to a uniform 0.1 s grid"):
+        result = identify(irregular)
+    assert "resampled" in result.trial.source
+    errors = relative_errors(result.params, TRUTH)
+    assert all(abs(errors[n]) < 1.0 for n in ("m11", "d11", "m22", "d22", "m33", "d33")), errors

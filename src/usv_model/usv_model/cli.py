@@ -162,7 +162,7 @@ def run_zigzag(args: argparse.Namespace) -> int:
 
 def run_identify(args: argparse.Namespace) -> int:
     """Run ``usv-cas identify``."""
-    from .identification import IllConditionedWarning, identify
+    from .identification import IllConditionedWarning, ResampledTrialWarning, identify
     from .trial import read_trial
     from .validation import validate
 
@@ -172,9 +172,10 @@ def run_identify(args: argparse.Namespace) -> int:
         trial = read_trial(args.trial, namespace=args.namespace)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", IllConditionedWarning)
+            warnings.simplefilter("always", ResampledTrialWarning)
             result = identify(trial, prior=prior, refine=not args.no_refine, forgetting=args.forgetting)
         for w in caught:
-            if issubclass(w.category, IllConditionedWarning):
+            if issubclass(w.category, (IllConditionedWarning, ResampledTrialWarning)):
                 print(f"usv-cas identify: warning: {w.message}", file=sys.stderr)
             else:
                 warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)

@@ -91,6 +91,10 @@ class IllConditionedWarning(UserWarning):
     """A regression of the identification is ill-conditioned; its estimate is unreliable."""
 
 
+class ResampledTrialWarning(UserWarning):
+    """An irregularly sampled trial was resampled; command timing is quantised to the new grid."""
+
+
 @dataclass(frozen=True)
 class RegressionResult:
     """
@@ -267,6 +271,11 @@ def _uniform(trial: Trial) -> Trial:
     cols = {name: np.interp(t, trial.t, getattr(trial, name))
             for name in ("x", "y", "psi", "u", "v", "r", "delta", "n")}
     idx = np.searchsorted(trial.t, t, side="right") - 1
+    jitter = float(np.max(np.abs(dt - h)))
+    warnings.warn(
+        f"{trial.source}: irregular sampling (period {h:g} s +- {jitter:.3g} s) resampled to a uniform "
+        f"{h:g} s grid; command reversals move to the grid, which biases omega_n and zeta (the gear's fast "
+        "time constant is about 0.13 s): log at a fixed rate", ResampledTrialWarning, stacklevel=3)
     return Trial(t=t, delta_cmd=trial.delta_cmd[idx], source=f"{trial.source} (resampled to {h:g} s)", **cols)
 
 
