@@ -20,13 +20,13 @@ _STEP_TOL = 1e-9
 TIE_RTOL = 1e-12
 
 
-def _offsets(reach: float, step: float) -> np.ndarray:
+def _offsets(reach: float, step: float) -> list[float]:
     """Every multiple of ``step`` within +-``reach``, plus +-``reach`` itself when it is not one."""
     k = math.floor(reach / step + _STEP_TOL)
     offs = [i * step for i in range(-k, k + 1)]
     if reach - k * step > _STEP_TOL * step:
         offs = [-reach, *offs, reach]
-    return np.array(offs, dtype=np.float64)
+    return offs
 
 
 def control_set(delta0: float, n0: float, config: FcsMpcConfig) -> tuple[np.ndarray, np.ndarray]:
@@ -47,14 +47,14 @@ def control_set(delta0: float, n0: float, config: FcsMpcConfig) -> tuple[np.ndar
     """
     dt = config.control_interval_s
     dm = config.delta_max_rad
+    nmax = config.n_max_rps
     d0 = min(max(float(delta0), -dm), dm)
-    n0c = min(max(float(n0), 0.0), config.n_max_rps)
-    d = np.clip(d0 + _offsets(config.delta_rate_radps * dt, config.delta_step_rad), -dm, dm)
-    n = np.clip(n0c + _offsets(config.n_rate_rps2 * dt, config.n_step_rps), 0.0, config.n_max_rps)
-    d = np.unique(d)
-    n = np.unique(n)
-    dd, nn = np.meshgrid(d, n, indexing="ij")
-    return dd.ravel(), nn.ravel()
+    n0c = min(max(float(n0), 0.0), nmax)
+    d_off = _offsets(config.delta_rate_radps * dt, config.delta_step_rad)
+    n_off = _offsets(config.n_rate_rps2 * dt, config.n_step_rps)
+    d = sorted({min(max(d0 + o, -dm), dm) for o in d_off})  # a set: clipping merges duplicates
+    n = sorted({min(max(n0c + o, 0.0), nmax) for o in n_off})
+    return np.repeat(np.array(d), len(n)), np.tile(np.array(n), len(d))
 
 
 @dataclass(frozen=True)

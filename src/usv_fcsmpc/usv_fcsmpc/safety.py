@@ -17,7 +17,9 @@ The *look-ahead ray* of a candidate is the straight continuation of its predicte
 
 Pruning is exact (branch and bound): each path lies inside the bounding circle of its samples, so an
 obstacle whose distance to that circle is already at least the best clearance found so far (initially
-the cap, the distance range d_r) cannot lower the minimum and is skipped.
+the cap, the distance range d_r) cannot lower the minimum and is skipped; the same test is repeated on
+runs of ``CHUNK`` pieces (for a target, against its own straight track over the same time span), and
+obstacles are visited nearest first so that the bound tightens early.
 """
 from __future__ import annotations
 
@@ -26,6 +28,9 @@ import math
 import numpy as np
 
 from usv_model._jit import njit
+
+#: Pieces per bounding circle of the second pruning level (6 x 0.5 s = 3 s of path).
+CHUNK = 6
 
 
 @njit(inline="always")
@@ -106,8 +111,24 @@ def _polygon_segment_clearance(ax: float, ay: float, bx: float, by: float, poly_
 def _candidate_clearance(px: np.ndarray, py: np.ndarray, i: int, ts: float, circles: np.ndarray,
                          order: np.ndarray, targets: np.ndarray, torder: np.ndarray, poly_xy: np.ndarray,
                          poly_start: np.ndarray, poly_bound: np.ndarray, own_radius: float, cap: float,
-                         ray_x: float, ray_y: float) -> tuple[float, float]:
+                         ray_x: float, ray_y: float, chunk: np.ndarray) -> tuple[float, float]:
     m1 = px.shape[1]
+    nch = chunk.shape[0]
+    for ch in range(nch):  # bounding circle of each run of CHUNK pieces
+        j0 = ch * CHUNK
+        j1 = min(j0 + CHUNK, m1 - 1)
+        axmin = px[i, j0]
+        axmax = axmin
+        aymin = py[i, j0]
+        aymax = aymin
+        for j in range(j0 + 1, j1 + 1):
+            axmin = min(axmin, px[i, j])
+            axmax = max(axmax, px[i, j])
+            aymin = min(aymin, py[i, j])
+            aymax = max(aymax, py[i, j])
+        chunk[ch, 0] = 0.5 * (axmin + axmax)
+        chunk[ch, 1] = 0.5 * (aymin + aymax)
+        chunk[ch, 2] = 0.5 * math.sqrt((axmax - axmin) ** 2 + (aymax - aymin) ** 2)
     horizon = ts * (m1 - 1)
     xmin = px[i, 0]
     xmax = xmin
@@ -136,10 +157,13 @@ def _candidate_clearance(px: np.ndarray, py: np.ndarray, i: int, ts: float, circ
         if math.sqrt((ox - cx) ** 2 + (oy - cy) ** 2) - rho - rr < best:
             if m1 == 1:
                 best = min(best, math.sqrt((ox - px[i, 0]) ** 2 + (oy - py[i, 0]) ** 2) - rr)
-            for j in range(m1 - 1):
-                d = point_segment_distance(ox, oy, px[i, j], py[i, j], px[i, j + 1], py[i, j + 1]) - rr
-                if d < best:
-                    best = d
+            for ch in range(nch):
+                if math.sqrt((ox - chunk[ch, 0]) ** 2 + (oy - chunk[ch, 1]) ** 2) - chunk[ch, 2] - rr >= best:
+                    continue
+                for j in range(ch * CHUNK, min(ch * CHUNK + CHUNK, m1 - 1)):
+                    d = point_segment_distance(ox, oy, px[i, j], py[i, j], px[i, j + 1], py[i, j + 1]) - rr
+                    if d < best:
+                        best = d
         if math.sqrt((ox - rcx) ** 2 + (oy - rcy) ** 2) - rrho - rr < best_ray:
             best_ray = min(best_ray, point_segment_distance(ox, oy, ex, ey, ray_x, ray_y) - rr)
     for kk in range(torder.shape[0]):
@@ -151,19 +175,27 @@ def _candidate_clearance(px: np.ndarray, py: np.ndarray, i: int, ts: float, circ
         rr = targets[k, 4]
         if point_segment_distance(cx, cy, ox, oy, ox + vx * horizon, oy + vy * horizon) - rho - rr >= best:
             continue
-        rx0 = px[i, 0] - ox
-        ry0 = py[i, 0] - oy
         if m1 == 1:
-            best = min(best, math.sqrt(rx0 * rx0 + ry0 * ry0) - rr)
-        for j in range(m1 - 1):
-            t1 = ts * (j + 1)
-            rx1 = px[i, j + 1] - (ox + vx * t1)
-            ry1 = py[i, j + 1] - (oy + vy * t1)
-            d = point_segment_distance(0.0, 0.0, rx0, ry0, rx1, ry1) - rr
-            if d < best:
-                best = d
-            rx0 = rx1
-            ry0 = ry1
+            best = min(best, math.sqrt((px[i, 0] - ox) ** 2 + (py[i, 0] - oy) ** 2) - rr)
+        for ch in range(nch):
+            j0 = ch * CHUNK
+            j1 = min(j0 + CHUNK, m1 - 1)
+            ta = ts * j0
+            tb = ts * j1
+            if point_segment_distance(chunk[ch, 0], chunk[ch, 1], ox + vx * ta, oy + vy * ta, ox + vx * tb,
+                                      oy + vy * tb) - chunk[ch, 2] - rr >= best:
+                continue
+            rx0 = px[i, j0] - (ox + vx * ta)
+            ry0 = py[i, j0] - (oy + vy * ta)
+            for j in range(j0, j1):
+                t1 = ts * (j + 1)
+                rx1 = px[i, j + 1] - (ox + vx * t1)
+                ry1 = py[i, j + 1] - (oy + vy * t1)
+                d = point_segment_distance(0.0, 0.0, rx0, ry0, rx1, ry1) - rr
+                if d < best:
+                    best = d
+                rx0 = rx1
+                ry0 = ry1
     for q in range(poly_bound.shape[0]):
         bx = poly_bound[q, 0]
         by = poly_bound[q, 1]
@@ -262,6 +294,8 @@ def path_clearances(px: np.ndarray, py: np.ndarray, ts: float, circles: np.ndarr
     while keep < nt and tbound[torder[keep]] < cap:
         keep += 1
     torder = torder[:keep]
+    chunk = np.empty(((px.shape[1] - 2) // CHUNK + 1 if px.shape[1] > 1 else 0, 3))
     for i in range(c):
         out[i], out_ray[i] = _candidate_clearance(px, py, i, ts, expanded, order, targets, torder, poly_xy,
-                                                  poly_start, poly_bound, own_radius, cap, ray_x[i], ray_y[i])
+                                                  poly_start, poly_bound, own_radius, cap, ray_x[i], ray_y[i],
+                                                  chunk)
