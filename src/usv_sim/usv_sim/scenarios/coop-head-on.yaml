@@ -16,10 +16,10 @@ own_ship:
 vessels:
   - id: TV
     behavior: cas
-    position: {east: 1000.0, north: 5.0}
+    position: {east: 1000.0, north: 30.0}
     course_deg: 270.0
     speed_mps: 0.0
-    goal: {east: 0.0, north: 5.0, radius_m: 20.0}
+    goal: {east: 0.0, north: 30.0, radius_m: 20.0}
 static_obstacles:
   - {type: circle, id: S1, east: 300.0, north: 220.0, radius_m: 40.0}
   - {type: circle, id: S2, east: 650.0, north: -230.0, radius_m: 50.0}
