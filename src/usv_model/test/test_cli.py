@@ -127,3 +127,13 @@ def test_maneuver_turning_at_the_table1_surge_picks_the_thruster_speed(capsys):
     data = json.loads(captured.out)
     assert data["surge_mps"] == pytest.approx(5.48, abs=1e-6)
     assert "r/min" in captured.err
+
+
+def test_identify_a_1_hz_trial_explains_that_it_is_too_coarse(capsys, tmp_path):
+    csv = tmp_path / "slow.csv"
+    argv = ["maneuver", "zigzag", "--delta-deg", "10", "--rpm", "2860", "--duration-s", "120",
+            "--sample-hz", "1", "--out", str(csv)]
+    assert main(argv) == 0
+    capsys.readouterr()
+    assert main(["identify", str(csv)]) == 2
+    _one_line_error(capsys, "slow.csv", "sampled every 1 s, too coarse")

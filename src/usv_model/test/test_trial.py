@@ -138,6 +138,12 @@ def _write_bag(path: Path, trial: Trial, with_commands: bool) -> None:
     bags = pytest.importorskip("usv_bringup.bags")
     from usv_model import frames
 
+    # what the simulator publishes as delta_cmd_rad: the command through the 5 deg/s slew limit
+    from usv_model.dynamics import ramp
+
+    delta_r = np.zeros(len(trial))
+    for k in range(len(trial) - 1):
+        delta_r[k + 1] = ramp(delta_r[k], trial.delta_cmd[k], math.radians(5.0), trial.t[k + 1] - trial.t[k])
     with bags.BagWriter(path) as writer:
         writer.add_topic("/usv/state", "usv_msgs/msg/OwnShipState")
         if with_commands:
@@ -157,7 +163,7 @@ def _write_bag(path: Path, trial: Trial, with_commands: bool) -> None:
                 "header": {"stamp": stamp, "frame_id": "map"}, "id": "OV", "x_m": east, "y_m": north,
                 "yaw_rad": frames.psi_to_yaw(trial.psi[k]), "u_mps": u, "v_mps": v, "r_radps": r,
                 "delta_rad": float(trial.delta[k]),
-                "delta_cmd_rad": 0.0 if with_commands else float(trial.delta_cmd[k]),
+                "delta_cmd_rad": 0.0 if with_commands else float(delta_r[k]),
                 "n_rps": float(trial.n[k]), "radius_m": 3.51})
 
 
@@ -168,8 +174,17 @@ def test_bag_with_own_ship_state_reads_back_as_the_ned_trial(tmp_path, short_zig
     back = read_trial(bag)
     assert len(back) == len(short_zigzag)
     assert np.allclose(back.t - back.t[0], short_zigzag.t, atol=1e-9)
-    for name in ("x", "y", "u", "v", "r", "delta", "delta_cmd", "n"):
+    for name in ("x", "y", "u", "v", "r", "delta", "n"):
         assert np.allclose(getattr(back, name), getattr(short_zigzag, name), atol=1e-12), name
+    if with_commands:
+        assert np.array_equal(back.delta_cmd, short_zigzag.delta_cmd)
+    else:
+        # the slew-limited record, one sample ahead, drives the model to the same trajectory
+        from usv_model.params import ModelParams
+        from usv_model.validation import resimulate
+
+        sim = resimulate(back, ModelParams())
+        assert np.max(np.abs(sim[:, 6] - short_zigzag.delta)) < 1e-6  # RK4 at 0.05 s against 0.02 s
     # heading comes back unwrapped, equal to the original up to a whole number of turns
     offset = back.psi - short_zigzag.psi
     assert np.allclose(offset, offset[0], atol=1e-12)

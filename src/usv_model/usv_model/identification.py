@@ -73,6 +73,9 @@ COND_FAIL = 1.0e8
 #: Default modulating-window length [s]: longer than the sway/yaw time constants, short against a
 #: zig-zag half-cycle, so the rows still see the transients that separate damping from inertia.
 DEFAULT_WINDOW_S = 4.0
+#: Coarsest sample period identification accepts [s]: the sway and yaw time constants of a USV of this
+#: size are 0.2-0.3 s and the steering gear's fast one about 0.13 s.
+MAX_SAMPLE_PERIOD_S = 0.25
 #: Fewest modulating windows a trial must span.
 MIN_WINDOWS = 3
 #: Relative sample-period jitter above which a trial is resampled to a uniform grid.
@@ -524,7 +527,13 @@ def identify(trial: Trial, prior: ModelParams | None = None, refine: bool = True
     prior = prior or ModelParams()
     if len(trial) < MIN_SAMPLES:
         raise IdentificationError(f"{trial.source}: too short: {len(trial)} samples (at least {MIN_SAMPLES})")
-    trial = _uniform(trial.validated())
+    trial = trial.validated()
+    if trial.sample_period_s > MAX_SAMPLE_PERIOD_S:
+        raise IdentificationError(
+            f"{trial.source}: sampled every {trial.sample_period_s:g} s, too coarse for the model's time "
+            f"constants (0.13-0.3 s); identification needs at most {MAX_SAMPLE_PERIOD_S:g} s "
+            "(10 Hz is usual)")
+    trial = _uniform(trial)
     if not (math.isfinite(window_s) and window_s > 0.0):
         raise IdentificationError(f"window_s must be > 0, got {window_s!r}")
     if trial.duration_s < MIN_WINDOWS * window_s:

@@ -273,7 +273,10 @@ def read_bag(path: str | Path, namespace: str | None = None, min_samples: int = 
     States are converted from ENU/FLU (REP-103) to the NED/FRD core frame with :mod:`usv_model.frames`.
     The sample time is the state's header stamp. The command column is the latest ``PodCommand`` issued
     at or before each state (zero-order hold; before the first command the state's own
-    ``delta_cmd_rad``); without ``PodCommand`` messages it is the state's ``delta_cmd_rad``.
+    ``delta_cmd_rad``). Without ``PodCommand`` messages it comes from the state's ``delta_cmd_rad``,
+    which is the command already through the pod's slew limit (delta_r of eq. 8): the command that
+    drives the slew limit from one sample to the next onto that record is its value at the next sample,
+    so the column holds ``delta_cmd_rad`` shifted one sample earlier (the last one repeated).
 
     Parameters
     ----------
@@ -330,6 +333,8 @@ def read_bag(path: str | Path, namespace: str | None = None, min_samples: int = 
         idx = np.searchsorted(cmd[:, 0], data[:, 0], side="right") - 1
         held = idx >= 0
         data[held, 8] = cmd[idx[held], 1]
+    elif len(data) > 1:
+        data[:-1, 8] = data[1:, 8].copy()
     data[:, 3] = np.unwrap(data[:, 3])
     validate_columns(data, str(path), min_samples=min_samples)
     return Trial.from_array(data, source=str(path))
