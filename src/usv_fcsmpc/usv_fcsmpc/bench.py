@@ -187,12 +187,13 @@ def run_benchmark(decisions: int = 200, reference_decisions: int = 20,
 def format_report(report: dict[str, object]) -> str:
     """Human-readable lines of :func:`run_benchmark`'s report."""
     lines = []
-    for key, target in (("paper_set", "<= 1 ms"), ("large_set", "<= 20 ms"), ("reference", "")):
+    for key, target in (("paper_set", "<= 1 ms"), ("large_set", "<= 20 ms"),
+                        ("reference", "(fewer decisions: the plain loop is slow)")):
         r = report[key]
         assert isinstance(r, dict)
         lines.append(f"{key:10s} c={r['candidates']:5d}  median {r['median_ms']:8.3f} ms  "
                      f"p99 {r['p99_ms']:8.3f} ms  ({r['decisions']} decisions)"
-                     f"{'  target ' + target if target else ''}")
+                     f"  {'target ' + target if target.startswith('<') else target}")
     lines.append(f"speedup vs reference: {report['speedup_vs_reference']}x (target >= 50x); reference agrees "
                  f"on {report['reference_agrees']:.0%} of the worlds")
     return "\n".join(lines)

@@ -70,6 +70,23 @@ Emergency
     set's lowest n) and, among those candidates, the propulsion angle with the largest clearance do_i,
     ties to the most starboard angle. ``Decision.mode`` is EMERGENCY, ``chosen`` is -1, ``reason`` says
     why and ``predicted_path`` is the emergency command's prediction.
+
+Speed (measured on this 2-core machine, shared with other work; see ``usv-cas bench``)
+--------------------------------------------------------------------------------------
+* Prediction: :func:`usv_model.dynamics.predict_held_samples` -- the gear and thruster stages are
+  computed once per distinct held command, the hull is integrated per candidate with the constant
+  ratios of eq. (6) hoisted and the stage headings rotated instead of 8 libm calls per step; RK4 at
+  0.25 s (60 steps) instead of 0.1 s (150). 99 candidates: ~0.25 ms (``predict_held`` at 0.1 s took
+  3.1 ms). Only positions every ``safety_sample_s`` and the end states are kept.
+* Clearances: exact closest approach per 0.5 s piece (30 pieces) instead of distances at 150 points,
+  with exact branch-and-bound pruning (whole path, then 3 s runs) and nearest-first order: ~0.1 ms for
+  30 circles and 3 targets, ~3 ms for 1025 candidates x (500 circles, 100 targets).
+* numba ``prange`` over candidates was measured and rejected: with the default OpenMP layer a call
+  costs ~8 ms of thread wake-up on this loaded machine (0.17 ms only with OMP_WAIT_POLICY=active, which
+  burns both cores that the simulator and the other nodes need); the workqueue layer gave 0.52 ms for
+  99 and 1.4 ms for 1025 candidates against 0.30 and 2.85 ms serial, and is not safe to call from
+  several threads. Everything runs serially.
+* Candidates in SIMD lanes (grouped by propulsion angle) gave no gain (the loop did not vectorise).
 """
 from __future__ import annotations
 
