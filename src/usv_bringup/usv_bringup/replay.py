@@ -62,7 +62,7 @@ def read_mcap_stream(path: Path) -> tuple[dict[int, tuple[str, str]], list[tuple
                     channels[record.id] = (record.topic, schemas.get(record.schema_id, ""))
                 elif isinstance(record, Message):
                     messages.append((record.channel_id, record.log_time, bytes(record.data)))
-        except Exception:  # noqa: BLE001 - the truncated tail of a killed recorder: stop there
+        except Exception:
             pass
     return channels, messages
 
@@ -197,8 +197,10 @@ def replay_bag(bag: str | Path, scenario: str | None = None, cas_overrides: dict
     wanted = [f"{ns}/{s}" for ns in namespaces for s in ("state", "targets", "encounters", "obstacles", "goal",
                                                            "pod_cmd")]
     per_topic: dict[str, list[Any]] = defaultdict(list)
-    for topic, _type, _t, msg in read_messages(_bag_dir(bag), wanted):
+    bag_times: dict[str, list[int]] = defaultdict(list)
+    for topic, _type, t_ns, msg in read_messages(_bag_dir(bag), wanted):
         per_topic[topic].append(msg)
+        bag_times[topic].append(t_ns)
     vessel_ids = {}
     for ns in namespaces:
         states = per_topic[f"{ns}/state"]
@@ -216,19 +218,21 @@ def replay_bag(bag: str | Path, scenario: str | None = None, cas_overrides: dict
         for m in per_topic[f"{ns}/pod_cmd"]:
             if not m.safe_stop:
                 commands[stamp_nanoseconds(m.state_stamp)] = (float(m.delta_cmd_rad), float(m.n_cmd_rps))
-        obstacles_msgs = per_topic[f"{ns}/obstacles"]
-        obstacles = obstacles_from_array(obstacles_msgs[-1]) if obstacles_msgs else []
-        goals = per_topic[f"{ns}/goal"]
-        if not goals:
-            continue
-        goal = (float(goals[-1].point.y), float(goals[-1].point.x))
         items = []
         seen = set()
-        for state_msg in per_topic[f"{ns}/state"]:
+        for state_msg, state_bag_t in zip(per_topic[f"{ns}/state"], bag_times[f"{ns}/state"], strict=True):
             key = stamp_nanoseconds(state_msg.header.stamp)
             if key in seen or key not in commands:
                 continue  # a finished vessel's state, or one the recorder saw without its answer
             seen.add(key)
+            # The latched inputs as the node held them: the newest recorded up to this state.
+            goal_msg = _latest_before(per_topic[f"{ns}/goal"], bag_times[f"{ns}/goal"], state_bag_t)
+            obstacle_msg = _latest_before(per_topic[f"{ns}/obstacles"], bag_times[f"{ns}/obstacles"],
+                                          state_bag_t)
+            if goal_msg is None:
+                continue
+            goal = (float(goal_msg.point.y), float(goal_msg.point.x))
+            obstacles = obstacles_from_array(obstacle_msg) if obstacle_msg is not None else []
             state, t = state_from_own_ship(state_msg)
             tgt = vessel_states_from_array(targets[key]) if key in targets else []
             replayed_enc = assessor.assess(own_vessel_state(state_msg), tgt, t)
@@ -239,6 +243,39 @@ def replay_bag(bag: str | Path, scenario: str | None = None, cas_overrides: dict
                                        [_enc_key(e) for e in recorded_enc], [_enc_key(e) for e in replayed_enc]))
         result.instants[ns] = items
     return result
+
+
+def _latest_before(msgs: list[Any], times: list[int], t_ns: int) -> Any:
+    out = None
+    for msg, t in zip(msgs, times, strict=True):
+        if t > t_ns:
+            break
+        out = msg
+    return out
+
+
+#: The topics a replay fixture keeps: the decision layers' inputs and their recorded answers.
+REPLAY_SUFFIXES = ("state", "targets", "encounters", "obstacles", "goal", "pod_cmd")
+
+
+def trim_bag(source: str | Path, target: str | Path, suffixes: tuple[str, ...] = REPLAY_SUFFIXES) -> Path:
+    """
+    Copy the replay topics of a bag (every vessel namespace and ``/clock``) into a new bag directory.
+
+    The fixtures in ``bags/`` are made this way from recorded graph runs (scripts/record_bags.sh).
+    """
+    source, target = Path(source), Path(target)
+    types = topic_types(_bag_dir(source))
+    keep = {t: m for t, m in types.items() if t == CLOCK_TOPIC[0] or any(t.endswith("/" + s) for s in suffixes)}
+    from rosbags.rosbag2 import Reader
+
+    with Reader(_bag_dir(source)) as reader, BagWriter(target) as writer:
+        conns = [c for c in reader.connections if c.topic in keep]
+        for c in conns:
+            writer.add_topic(c.topic, c.msgtype, _qos_kind(c.topic))
+        for c, t_ns, raw in reader.messages(connections=conns):
+            writer.write_raw(c.topic, t_ns, bytes(raw))
+    return target
 
 
 def _configs(scenario: str | None, vessel_id: str, overrides: dict[str, Any] | None) -> tuple[Any, Any, Any]:

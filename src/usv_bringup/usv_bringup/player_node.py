@@ -1,0 +1,146 @@
+"""
+The player node: replays a bag on its topics with the original timing (or faster), publishing /clock.
+
+Reads a rosbag2 bag (a killed recorder's bag is repaired first, see :func:`usv_bringup.replay.repair_bag`)
+and publishes every message of the selected topics as the serialized bytes it was recorded with, with the
+QoS of the topic table (latched topics transient local). Timing: ``rate`` 1.0 = the recorded pace (bag
+times), 2.0 = twice as fast, 0.0 = as fast as possible. ``/clock`` is replayed from the bag, or, when the
+bag has none, synthesised from the bag times, so that ``use_sim_time`` nodes follow the recording.
+The node ends (status 0) after the last message.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.task import Future
+from rosgraph_msgs.msg import Clock
+
+from usv_model.base_node import ParamSpec, declare_parameters, steady_timer
+from usv_model.conversions import CLOCK_QOS, DEFAULT_QOS, LATCHED_QOS, RELIABLE_QOS, STATE_QOS, message_class
+from usv_model.msgfields import stamp_fields
+
+from .graph import CLOCK_TOPIC
+from .replay import _qos_kind, repair_bag
+
+_QOS = {"reliable1": STATE_QOS, "reliable": RELIABLE_QOS, "default": DEFAULT_QOS, "latched": LATCHED_QOS,
+        "clock": CLOCK_QOS}
+
+PARAMS = (
+    ParamSpec("bag_path", "", "Bag directory or .mcap file to play."),
+    ParamSpec("rate", 1.0, "Playback speed: 1.0 = recorded timing, 0.0 = as fast as possible.", 0.0, 1000.0),
+    ParamSpec("topics", ["*"], "Topics to play; ['*'] = every topic of the bag.", string_array=True),
+    ParamSpec("start_paused_s", 0.5, "Wall time to let subscribers match before the first message [s].",
+              0.0, 60.0),
+)
+
+
+@dataclass(frozen=True)
+class PlayerConfig:
+    """The player's parameters (see ``PARAMS``)."""
+
+    bag_path: str
+    rate: float
+    topics: tuple[str, ...]
+    start_paused_s: float
+
+
+def load_bag(path: Path, topics: tuple[str, ...]) -> tuple[dict[str, str], list[tuple[int, str, bytes]]]:
+    """``({topic: type}, [(bag time [ns], topic, raw CDR)])`` of a bag, in time order."""
+    from rosbags.rosbag2 import Reader
+
+    bag_dir = path.parent if path.suffix == ".mcap" else path
+    if not (bag_dir / "metadata.yaml").exists():
+        mcaps = [path] if path.suffix == ".mcap" else sorted(bag_dir.glob("*.mcap"))
+        if not mcaps:
+            raise FileNotFoundError(f"{path}: no .mcap file")
+        repair_bag(mcaps[0])
+    with Reader(bag_dir) as reader:
+        conns = [c for c in reader.connections if "*" in topics or c.topic in topics]
+        types = {c.topic: c.msgtype for c in conns}
+        messages = [(t, c.topic, bytes(raw)) for c, t, raw in reader.messages(connections=conns)]
+    messages.sort(key=lambda m: m[0])
+    return types, messages
+
+
+class PlayerNode(Node):
+    """Bag playback (see the module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__("player")
+        values = declare_parameters(self, PARAMS)
+        values["topics"] = tuple(values["topics"])
+        self.config = PlayerConfig(**values)
+        if not self.config.bag_path:
+            raise ValueError("parameter 'bag_path' is required")
+        self.types, self.messages = load_bag(Path(self.config.bag_path), self.config.topics)
+        self.pubs = {topic: self.create_publisher(message_class(msgtype), topic, _QOS[_qos_kind(topic)])
+                     for topic, msgtype in self.types.items()}
+        self.synth_clock = CLOCK_TOPIC[0] not in self.types
+        if self.synth_clock:
+            self.clock_pub = self.create_publisher(Clock, CLOCK_TOPIC[0], CLOCK_QOS)
+        self.index = 0
+        self.last_clock_ns = -1
+        self.finished: Future = Future()
+        self.t0_wall: float | None = None
+        self.t0_bag = self.messages[0][0] if self.messages else 0
+        self.start_wall = time.monotonic()
+        self._timer = steady_timer(self, 0.001, self._on_timer)
+        self.get_logger().info(f"playing {len(self.messages)} messages on {len(self.types)} topics at rate "
+                               f"{self.config.rate:g}")
+
+    def _on_timer(self) -> None:
+        now = time.monotonic()
+        if self.t0_wall is None:
+            if now - self.start_wall < self.config.start_paused_s:
+                return
+            self.t0_wall = now
+        budget = 200  # messages per tick at most, so that the executor stays responsive
+        while self.index < len(self.messages) and budget:
+            t_ns, topic, data = self.messages[self.index]
+            if self.config.rate > 0.0 and (t_ns - self.t0_bag) * 1e-9 / self.config.rate > now - self.t0_wall:
+                return
+            if self.synth_clock and t_ns != self.last_clock_ns:
+                self.clock_pub.publish(Clock(clock=_time_msg(t_ns)))
+                self.last_clock_ns = t_ns
+            self.pubs[topic].publish(data)
+            self.index += 1
+            budget -= 1
+        if self.index >= len(self.messages) and not self.finished.done():
+            self.get_logger().info(f"played {self.index} messages")
+            self.finished.set_result(self.index)
+
+
+def _time_msg(t_ns: int):  # noqa: ANN202 - builtin_interfaces/Time
+    from builtin_interfaces.msg import Time
+
+    fields = stamp_fields(t_ns * 1e-9)
+    return Time(sec=fields["sec"], nanosec=fields["nanosec"])
+
+
+def main(args: list[str] | None = None) -> int:
+    """Play the bag, then exit (status 0)."""
+    rclpy.init(args=args)
+    node = None
+    status = 0
+    try:
+        node = PlayerNode()
+        rclpy.spin_until_future_complete(node, node.finished)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"player_node: {exc}", flush=True)
+        status = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return status
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
