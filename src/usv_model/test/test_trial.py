@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -200,3 +201,12 @@ def test_bag_without_states_is_an_error(tmp_path):
         writer.write_fields("/usv/pod_cmd", 1, {"delta_cmd_rad": 0.1})
     with pytest.raises(TrialDataError, match="no usv_msgs/msg/OwnShipState messages"):
         read_trial(bag)
+
+
+def test_wrapped_heading_in_a_csv_is_unwrapped_on_reading(tmp_path, short_zigzag):
+    wrapped = replace(short_zigzag, psi=np.mod(short_zigzag.psi + 0.3, 2 * math.pi))
+    path = tmp_path / "wrapped.csv"
+    wrapped.write_csv(path)
+    back = read_csv(path)
+    assert np.max(np.abs(np.diff(back.psi))) < 0.1
+    assert np.allclose(back.psi - back.psi[0], short_zigzag.psi - short_zigzag.psi[0], atol=1e-12)

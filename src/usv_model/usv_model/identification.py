@@ -527,7 +527,7 @@ def identify(trial: Trial, prior: ModelParams | None = None, refine: bool = True
     prior = prior or ModelParams()
     if len(trial) < MIN_SAMPLES:
         raise IdentificationError(f"{trial.source}: too short: {len(trial)} samples (at least {MIN_SAMPLES})")
-    trial = trial.validated()
+    trial = trial.validated().unwrapped()
     if trial.sample_period_s > MAX_SAMPLE_PERIOD_S:
         raise IdentificationError(
             f"{trial.source}: sampled every {trial.sample_period_s:g} s, too coarse for the model's time "

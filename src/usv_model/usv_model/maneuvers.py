@@ -269,6 +269,7 @@ def turning_test(delta_deg: float, rpm: float, duration_s: float = 300.0, params
 
 
 def _measure_turn(trial: Trial, delta_deg: float, rpm: float) -> TurningResult:
+    trial = trial.unwrapped()
     turned = np.abs(trial.psi - trial.psi[0])
     if turned[-1] < 3.0 * math.pi:
         raise ManeuverError(
@@ -368,6 +369,7 @@ def measure_zigzag(trial: Trial, heading_switch_deg: float, delta_deg: float = m
     Reversals are the samples where ``delta_cmd`` changes sign. The overshoot after a reversal is the
     largest heading change beyond +-``heading_switch_deg`` before the next reversal.
     """
+    trial = trial.unwrapped()
     psi0 = float(trial.psi[0]) if psi0 is None else psi0
     change = np.degrees(trial.psi - psi0)
     sign = np.sign(trial.delta_cmd)

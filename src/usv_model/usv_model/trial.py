@@ -7,7 +7,8 @@ CSV file with exactly this header (one row per sample, time strictly increasing)
 
     t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,delta_rad,delta_cmd_rad,n_rps
 
-``delta_rad`` is the measured propulsion angle delta; ``delta_cmd_rad`` is the commanded angle issued at
+Headings may be logged wrapped (e.g. to [0, 2 pi)); readers unwrap them. ``delta_rad`` is the
+measured propulsion angle delta; ``delta_cmd_rad`` is the commanded angle issued at
 ``t_s`` and held until the next row (zero-order hold; the pod's 5 deg/s slew limit acts after it, so a
 log of the already slew-limited command is also accepted); ``n_rps`` is the measured thruster speed.
 
@@ -146,6 +147,11 @@ class Trial:
         return cls(t=t, x=s[:, X], y=s[:, Y], psi=s[:, PSI], u=s[:, U], v=s[:, V], r=s[:, R],
                    delta=s[:, DELTA], delta_cmd=delta_cmd, n=s[:, N], source=source)
 
+    def unwrapped(self) -> Trial:
+        """Return the trial with a continuous heading (``numpy.unwrap`` of psi; no 2 pi jumps)."""
+        psi = np.unwrap(self.psi)
+        return self if np.array_equal(psi, self.psi) else replace(self, psi=psi)
+
     def validated(self, min_samples: int = MIN_SAMPLES) -> Trial:
         """Return ``self`` after checking finiteness, monotonic time and length (:class:`TrialDataError`)."""
         validate_columns(self.as_array(), self.source, min_samples=min_samples)
@@ -263,7 +269,7 @@ def read_csv(path: str | Path, min_samples: int = MIN_SAMPLES) -> Trial:
         raise TrialDataError(f"{path}: not a text CSV file: {exc}") from exc
     data = np.array(rows, dtype=np.float64).reshape(-1, len(TRIAL_COLUMNS))
     validate_columns(data, str(path), min_samples=min_samples, first_row=2, rows_word="lines")
-    return Trial.from_array(data, source=str(path))
+    return Trial.from_array(data, source=str(path)).unwrapped()
 
 
 def read_bag(path: str | Path, namespace: str | None = None, min_samples: int = MIN_SAMPLES) -> Trial:

@@ -127,6 +127,7 @@ def validate(trial: Trial, params: ModelParams, simulated: np.ndarray | None = N
     simulated : ndarray, optional
         A re-simulation already computed (shape (samples, 10)); computed here otherwise.
     """
+    trial = trial.unwrapped()
     sim = resimulate(trial, params) if simulated is None else np.asarray(simulated)
     err = np.degrees(sim[:, PSI] - trial.psi)
     t_meas, v_meas = _heading_extrema(trial.t, trial.psi, trial.delta_cmd)
