@@ -44,6 +44,7 @@ def test_from_mapping_accepts_field_names_and_mariner_units():
     ({"weights": "1,2,3,4,5"}, "weights"),
     ({"prediction_time_s": 15.1}, "whole multiple"),
     ({"safety_sample_s": 0.3}, "whole multiple"),
+    ({"safety_sample_s": 2.0}, "multiple of safety_sample_s"),
     ({"n_max_rpm": True}, "must be a number"),
     ([1, 2], "must be a mapping"),
 ])

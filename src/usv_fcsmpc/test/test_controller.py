@@ -99,3 +99,17 @@ def test_stand_on_target_is_ignored_by_f2_until_in_extremis():
     mpc = FcsMpc(cfg)
     assert np.all(mpc.step(s, 0.0, [target], [], (0.0, 900.0), [far]).safety == cfg.d_max_m)
     assert np.any(mpc.step(s, 0.0, [target], [], (0.0, 900.0), [near]).safety < cfg.d_max_m)
+
+
+@pytest.mark.parametrize("state", [
+    initial_state(x=1e200, y=-1e200, u=1e100),
+    initial_state(u=1e155, v=-1e155, r=1e10),
+    initial_state(psi=1e18, r=50.0, n=1e9),
+])
+def test_absurd_but_finite_inputs_never_raise_and_never_give_nan(state):
+    d = MPC.step(state, 1e12, [VesselState(0.0, 1e300, 0.0, 1e200, 1e100, "x")],
+                 [CircleObstacle(1e250, 0.0, 1e-300)], (1e300, -1e300), ())
+    assert math.isfinite(d.delta_cmd) and math.isfinite(d.n_cmd)
+    for name in ("attainability", "safety", "compliance", "stability", "rapidity", "quality",
+                 "predicted_path"):
+        assert np.isfinite(getattr(d, name)).all(), name

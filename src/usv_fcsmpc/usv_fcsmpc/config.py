@@ -130,8 +130,9 @@ class FcsMpcConfig:
             if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
                 raise ConfigError(f"CAS parameter {name!r} ({getattr(self, name)}) must be a whole multiple "
                                   f"of integration_step_s ({self.integration_step_s})")
-        if self.safety_sample_s > self.prediction_time_s:
-            raise ConfigError("CAS parameter 'safety_sample_s' must not exceed prediction_time_s")
+        if self.prediction_steps % self.safety_stride:
+            raise ConfigError(f"CAS parameter 'prediction_time_s' ({self.prediction_time_s}) must be a whole "
+                              f"multiple of safety_sample_s ({self.safety_sample_s})")
         if self.prediction_steps > 100_000:
             raise ConfigError(f"prediction of {self.prediction_steps} steps is too long (> 100000)")
 

@@ -90,6 +90,7 @@ Speed (measured on this 2-core machine, shared with other work; see ``usv-cas be
 """
 from __future__ import annotations
 
+import dataclasses
 import enum
 import math
 import time
@@ -188,6 +189,22 @@ def _finite_float(value: object, what: str) -> float:
     if not math.isfinite(out):
         raise InputError(f"{what} must be finite, got {value!r}")
     return out
+
+
+#: Stand-in for an infinite score or position of a diverged prediction (absurd inputs only).
+_BIG = 1e300
+
+
+def _finite_scores(scores: Scores, ok: np.ndarray) -> Scores:
+    """Eliminate candidates whose prediction diverged (``~ok``) and replace non-finite values."""
+    if ok.all() and all(np.isfinite(getattr(scores, f.name)).all() for f in dataclasses.fields(Scores)
+                        if f.name != "eliminated"):
+        return scores
+    fixed = {f.name: np.nan_to_num(getattr(scores, f.name), nan=0.0, posinf=_BIG, neginf=-_BIG)
+             for f in dataclasses.fields(Scores) if f.name != "eliminated"}
+    eliminated = scores.eliminated | ~ok
+    fixed["quality"] = np.where(eliminated, 0.0, fixed["quality"])
+    return Scores(eliminated=eliminated, **fixed)
 
 
 def compliance_active(encounters: Sequence[Encounter]) -> bool:
@@ -343,25 +360,34 @@ class FcsMpc:
         delta0 = min(max(float(s[DELTA_R]), -cfg.delta_max_rad), cfg.delta_max_rad)
         n0 = min(max(float(s[N]), 0.0), cfg.n_max_rps)
         delta, n = control_set(delta0, n0, cfg)
-        pos, end = self.predict_samples(s, t, delta, n)
-        speed = np.hypot(end[:, U], end[:, V])
-        safety_targets = [tv for tv in tgt if tv.id not in self._stand_on_ids(enc)]
-        clear, ahead = self.clearances(pos, end, pack_targets(safety_targets, cfg.own_radius_m),
-                                       self._pack(obs))
-        scores = score_candidates(end[:, X], end[:, Y], end[:, PSI], speed, clear, ahead, delta, delta0,
-                                  compliance_active(enc), goal_xy, cfg, self.model_params.m11,
-                                  self.model_params.d11)
+        with np.errstate(all="ignore"):  # absurd (finite) inputs may overflow; handled below, never NaN
+            pos, end = self.predict_samples(s, t, delta, n)
+            ok = np.isfinite(pos).all(axis=(1, 2)) & np.isfinite(end).all(axis=1)
+            if not ok.all():
+                pos = np.where(ok[:, None, None], pos, s[X:Y + 1])
+                end = np.where(ok[:, None], end, s)
+            speed = np.hypot(end[:, U], end[:, V])
+            safety_targets = [tv for tv in tgt if tv.id not in self._stand_on_ids(enc)]
+            clear, ahead = self.clearances(pos, end, pack_targets(safety_targets, cfg.own_radius_m),
+                                           self._pack(obs))
+            scores = _finite_scores(score_candidates(
+                end[:, X], end[:, Y], end[:, PSI], speed, clear, ahead, delta, delta0, compliance_active(enc),
+                goal_xy, cfg, self.model_params.m11, self.model_params.d11), ok)
         chosen = select_candidate(scores, delta, n, delta0, n0)
         if chosen >= 0:
             mode, reason, applied = Mode.NORMAL, "", chosen
         else:
             applied = self._emergency_index(scores, delta, n)
             mode = Mode.EMERGENCY
-            if np.all(scores.safety <= 0.0):
+            if not ok.any():
+                reason = "the prediction diverged for every candidate (state outside the model's range)"
+            elif np.all(scores.safety <= 0.0):
                 reason = "every candidate collides within the prediction"
             else:
                 reason = "no candidate survives the stop-distance test, eq. (19)"
-        path = self.predicted_path(s, t, float(delta[applied]), float(n[applied]))
+        with np.errstate(all="ignore"):
+            path = np.nan_to_num(self.predicted_path(s, t, float(delta[applied]), float(n[applied])),
+                                 nan=0.0, posinf=_BIG, neginf=-_BIG)
         return self._decision(float(delta[applied]), float(n[applied]), mode, reason, delta, n, scores,
                               chosen, path, t_start)
 
