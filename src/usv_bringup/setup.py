@@ -6,7 +6,11 @@ from setuptools import find_packages, setup
 PACKAGE = "usv_bringup"
 
 # Console scripts that `ros2 run usv_bringup <name>` finds; each is a thin main() in a *_node.py module.
-CONSOLE_SCRIPTS: list[str] = []
+CONSOLE_SCRIPTS: list[str] = [
+    "task_node = usv_bringup.task_node:main",
+    "recorder_node = usv_bringup.recorder_node:main",
+    "player_node = usv_bringup.player_node:main",
+]
 
 setup(
     name=PACKAGE,

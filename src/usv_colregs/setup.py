@@ -6,7 +6,9 @@ from setuptools import find_packages, setup
 PACKAGE = "usv_colregs"
 
 # Console scripts that `ros2 run usv_colregs <name>` finds; each is a thin main() in a *_node.py module.
-CONSOLE_SCRIPTS: list[str] = []
+CONSOLE_SCRIPTS: list[str] = [
+    "colregs_node = usv_colregs.colregs_node:main",
+]
 
 setup(
     name=PACKAGE,

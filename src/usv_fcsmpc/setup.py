@@ -6,7 +6,9 @@ from setuptools import find_packages, setup
 PACKAGE = "usv_fcsmpc"
 
 # Console scripts that `ros2 run usv_fcsmpc <name>` finds; each is a thin main() in a *_node.py module.
-CONSOLE_SCRIPTS: list[str] = []
+CONSOLE_SCRIPTS: list[str] = [
+    "fcsmpc_node = usv_fcsmpc.fcsmpc_node:main",
+]
 
 setup(
     name=PACKAGE,

@@ -8,6 +8,7 @@ PACKAGE = "usv_perception"
 # Console scripts that `ros2 run usv_perception <name>` finds; each is a thin main() in a *_node.py module.
 CONSOLE_SCRIPTS: list[str] = [
     "ais_node = usv_perception.ais_node:main",
+    "tracker_node = usv_perception.tracker_node:main",
 ]
 
 setup(

@@ -6,7 +6,9 @@ from setuptools import find_packages, setup
 PACKAGE = "usv_sim"
 
 # Console scripts that `ros2 run usv_sim <name>` finds; each is a thin main() in a *_node.py module.
-CONSOLE_SCRIPTS: list[str] = []
+CONSOLE_SCRIPTS: list[str] = [
+    "sim_node = usv_sim.sim_node:main",
+]
 
 setup(
     name=PACKAGE,

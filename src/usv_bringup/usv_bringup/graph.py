@@ -330,3 +330,27 @@ def node_arguments(spec: NodeSpec, params_file: Path | None = None) -> list[str]
     if params_file is not None:
         args += ["--params-file", str(params_file)]
     return args
+
+
+def native_node_descriptions(graph: Graph, out_dir: str | Path) -> list[dict[str, Any]]:
+    """
+    What ``sim.launch.py`` turns into ``launch_ros.actions.Node`` actions: one dict per node with
+    ``package``, ``executable``, ``name``, ``namespace`` and ``parameters`` (the package defaults file,
+    then the graph's overrides, with the run-log and bag paths under ``out_dir`` as ``usv-cas launch``
+    sets them). The sim comes last and is marked ``ends_run``.
+    """
+    out_dir = Path(out_dir)
+    others = [f"{n.namespace.rstrip('/')}/{n.name}" for n in graph.nodes if n.executable != "sim_node"]
+    out = []
+    for spec in sorted(graph.nodes, key=lambda n: n.executable == "sim_node"):
+        params = dict(spec.params)
+        if spec.executable == "sim_node":
+            params.setdefault("wait_for_nodes", others)
+            params.setdefault("log_path", str(out_dir / ".launch" / "sim_log.npz"))
+        if spec.executable == "recorder_node":
+            params.setdefault("bag_path", str(out_dir / ".launch" / "run"))
+        defaults = config_dir(spec.package) / f"{spec.config_name}.yaml"
+        out.append({"package": spec.package, "executable": spec.executable, "name": spec.name,
+                    "namespace": spec.namespace, "ends_run": spec.executable == "sim_node",
+                    "parameters": ([str(defaults)] if defaults.is_file() else []) + [params]})
+    return out

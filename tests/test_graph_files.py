@@ -1,0 +1,108 @@
+"""
+Graph files (usv-graph/1) and their resolution, without starting ROS: per-vessel expansion, parameters,
+errors that name the file and key, the launcher's arguments and the native launch file's node list.
+"""
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+import yaml
+
+from helpers import REPO
+from usv_bringup.graph import (
+    GraphError,
+    graph_for_scenario,
+    is_graph_file,
+    load_graph,
+    native_node_descriptions,
+    node_arguments,
+    resolve,
+)
+
+
+def test_cooperative_vessel_gets_its_own_decision_nodes() -> None:
+    graph = graph_for_scenario("coop-head-on")
+    labels = {n.label for n in graph.nodes}
+    for ns in ("usv", "tv"):
+        assert {f"{ns}/task", f"{ns}/tracker", f"{ns}/colregs", f"{ns}/fcsmpc"} <= labels
+    assert {"sim", "recorder"} <= labels
+    assert graph.namespaces == ["/usv", "/tv"]
+    fcsmpc = graph.node("tv/fcsmpc")
+    assert fcsmpc.params["vessel_id"] == "TV" and fcsmpc.params["use_sim_time"] is True
+
+
+def test_constant_velocity_vessels_get_no_nodes() -> None:
+    graph = graph_for_scenario("paper-dynamic")
+    assert graph.namespaces == ["/usv"]
+    assert len(graph.nodes) == 6
+
+
+def test_real_time_flag_sets_the_sim_pace() -> None:
+    assert graph_for_scenario("coop-head-on").node("sim").params["real_time_factor"] == 0.0
+    assert graph_for_scenario("coop-head-on", 1.0).node("sim").params["real_time_factor"] == 1.0
+
+
+def test_graph_file_overrides_reach_the_node(tmp_path: Path) -> None:
+    path = tmp_path / "g.yaml"
+    path.write_text(yaml.safe_dump({
+        "schema": "usv-graph/1", "scenario": "coop-crossing", "real_time_factor": 0.0,
+        "nodes": [{"name": "sim", "package": "usv_sim", "executable": "sim_node",
+                   "params": {"lockstep_timeout_s": 0.5}}],
+        "per_vessel": [{"name": "fcsmpc", "package": "usv_fcsmpc", "executable": "fcsmpc_node",
+                        "params": {"sync_wait_s": 0.3}}]}))
+    assert is_graph_file(path)
+    graph = resolve(str(path))
+    assert graph.node("sim").params["lockstep_timeout_s"] == 0.5
+    assert graph.node("usv/fcsmpc").params["sync_wait_s"] == 0.3
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    ({"schema": "usv-graph/9"}, "schema"),
+    ({"colour": "red"}, "unknown key"),
+    ({"nodes": [{"name": "sim", "package": "usv_sim"}]}, "executable"),
+    ({"real_time_factor": -1.0}, "real_time_factor"),
+])
+def test_bad_graph_files_name_the_file_and_key(tmp_path: Path, change: dict, message: str) -> None:
+    data = yaml.safe_load((REPO / "src/usv_bringup/config/graph.yaml").read_text())
+    data.update(change)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(GraphError, match=message) as info:
+        load_graph(path)
+    assert str(path) in str(info.value)
+
+
+def test_node_arguments_name_namespace_and_parameter_files(tmp_path: Path) -> None:
+    spec = graph_for_scenario("coop-head-on").node("tv/colregs")
+    args = node_arguments(spec, tmp_path / "p.yaml")
+    assert args[:5] == ["--ros-args", "-r", "__node:=colregs", "-r", "__ns:=/tv"]
+    files = [args[i + 1] for i, a in enumerate(args) if a == "--params-file"]
+    assert files[0].endswith("usv_colregs/config/colregs.yaml") and files[1] == str(tmp_path / "p.yaml")
+
+
+def test_native_launch_file_describes_the_same_nodes() -> None:
+    graph = graph_for_scenario("coop-head-on")
+    items = native_node_descriptions(graph, "/tmp/out")
+    assert {(i["namespace"], i["name"]) for i in items} == {(n.namespace, n.name) for n in graph.nodes}
+    assert items[-1]["executable"] == "sim_node" and items[-1]["ends_run"]
+    source = (REPO / "src/usv_bringup/launch/sim.launch.py").read_text()
+    ast.parse(source)
+    assert "native_node_descriptions" in source
+
+
+def test_every_graph_executable_is_a_console_script() -> None:
+    from usv_bringup.graph import EXECUTABLES
+
+    for (package, executable), module in EXECUTABLES.items():
+        setup_py = (REPO / "src" / package / "setup.py").read_text()
+        assert f'"{executable} = {module}:main"' in setup_py, (package, executable)
+
+
+def test_launch_cli_names_a_bad_scenario(capsys: pytest.CaptureFixture[str]) -> None:
+    from usv_bringup.cli import main
+
+    assert main(["launch", "no-such-scenario", "--out", "/tmp/usv-never", "--network"]) == 2
+    err = capsys.readouterr().err
+    assert "no-such-scenario" in err and len(err.strip().splitlines()) == 1
