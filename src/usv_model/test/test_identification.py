@@ -95,6 +95,17 @@ def test_noisy_round_trip_is_within_5_percent(noisy_fit):
     _assert_within(result.params, 5.0)
     # the fit explains the data down to the noise: v is the noisiest output relative to its spread
     assert result.nrmse["r"] < 0.05 and result.nrmse["delta"] < 0.05 and result.nrmse["v"] < 0.3
+    noise = SensorNoise()
+    rms = result.residual_rms
+    assert rms["u"] == pytest.approx(noise.surge_mps, rel=0.05)
+    assert rms["v"] == pytest.approx(noise.sway_mps, rel=0.05)
+    assert rms["r"] == pytest.approx(noise.yaw_rate_radps, rel=0.05)
+    assert rms["delta"] == pytest.approx(noise.delta_rad, rel=0.05)
+    # the reported one-sigma uncertainties are consistent with the actual errors
+    errors = relative_errors(result.params, TRUTH)
+    for name in IDENTIFIED:
+        assert 0.0 < result.std_percent[name] < 2.0
+        assert abs(errors[name]) < 4.0 * result.std_percent[name] + 0.01, name
 
 
 def test_noisy_round_trip_with_a_noisy_compass_too_is_within_5_percent(zigzag):

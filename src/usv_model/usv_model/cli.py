@@ -199,11 +199,17 @@ def run_identify(args: argparse.Namespace) -> int:
         names = {"K": "gain_k"}
         for key in ("m11", "d11", "m22", "d22", "m33", "d33", "omega_n", "zeta", "K"):
             line = f"  {key:8s} {summary[key]:12.6g}"
+            if result.std_percent:
+                line += f" +- {result.std_percent[names.get(key, key)]:6.3f} %"
             if reference is not None:
                 ref = getattr(reference, names.get(key, key))
                 line += f"   reference {ref:12.6g}   error {100.0 * (summary[key] / ref - 1.0):+9.4f} %"
             print(line)
         print("  NRMSE   " + ", ".join(f"{k} {v:.4f}" for k, v in result.nrmse.items()))
+        rms = result.residual_rms
+        print(f"  residual RMS (noise estimate): u {rms['u']:.4g} m/s, v {rms['v']:.4g} m/s, "
+              f"r {math.degrees(rms['r']):.4g} deg/s, delta {math.degrees(rms['delta']):.4g} deg, "
+              f"psi {math.degrees(rms['psi']):.4g} deg")
         print("  condition numbers " + ", ".join(f"{k} {v:.3g}" for k, v in result.condition_numbers.items()))
         v = validation.summary()
         print(f"  validation: heading error rms {v['heading_rms_error_deg']:.3f} deg, "

@@ -151,6 +151,12 @@ class IdentificationResult:
         Per regression.
     coriolis_check : dict of str to float
         The free Coriolis coefficients against their values implied by the identified masses.
+    std_percent : dict of str to float
+        One-sigma uncertainty of each identified parameter [%] from the output-error Jacobian (Gauss-
+        Newton covariance with the residuals scaled to their RMS); empty without refinement.
+    residual_rms : dict of str to float
+        RMS of the final output-error residuals of u [m/s], v [m/s], r [rad/s], delta [rad], psi [rad]:
+        the measurement noise when the model fits.
     simulated : ndarray, shape (samples, 10)
         Re-simulated full states at the trial's sample times.
     trial : Trial
@@ -164,6 +170,8 @@ class IdentificationResult:
     nrmse: dict[str, float]
     condition_numbers: dict[str, float]
     coriolis_check: dict[str, float]
+    std_percent: dict[str, float]
+    residual_rms: dict[str, float]
     simulated: np.ndarray = field(repr=False)
     trial: Trial = field(repr=False)
     optimizer_message: str = ""
@@ -556,6 +564,7 @@ def identify(trial: Trial, prior: ModelParams | None = None, refine: bool = True
     x = oe.initial_guess(rls_params)
     params = rls_params
     message = ""
+    std_percent: dict[str, float] = {}
     if refine:
         from scipy.optimize import least_squares
 
@@ -569,17 +578,30 @@ def identify(trial: Trial, prior: ModelParams | None = None, refine: bool = True
             x = sol.x
             oe.reweight(x)
             message = str(sol.message)
+        # Gauss-Newton covariance of the log-parameters: their standard deviations are relative errors
+        jac = sol.jac
+        dof = max(sol.fun.size - x.size, 1)
+        s2 = float(np.sum(sol.fun**2)) / dof
+        try:
+            cov = np.linalg.inv(jac.T @ jac) * s2
+            std = np.sqrt(np.clip(np.diag(cov)[:9], 0.0, None))
+            std_percent = {name: 100.0 * float(sd) for name, sd in zip(IDENTIFIED, std, strict=True)}
+        except np.linalg.LinAlgError:
+            std_percent = dict.fromkeys(IDENTIFIED, math.inf)
         try:
             params = oe.params_from(x)
         except Exception as exc:
             raise IdentificationError(
                 f"{trial.source}: output-error refinement left the valid parameter range: {exc}") from exc
     sim = oe.simulate_x(x)
+    rms = np.sqrt(np.mean((sim[:, list(oe.OUTPUTS)] - oe.measured) ** 2, axis=0))
     return IdentificationResult(
         params=params, rls_params=rls_params, refined=refine, regressions=regressions,
         nrmse=_fit_quality(sim, trial),
         condition_numbers={k: v.condition_number for k, v in regressions.items()},
-        coriolis_check=check, simulated=sim, trial=trial, optimizer_message=message,
+        coriolis_check=check, std_percent=std_percent,
+        residual_rms=dict(zip(oe.OUTPUT_NAMES, rms.tolist(), strict=True)),
+        simulated=sim, trial=trial, optimizer_message=message,
     )
 
 
