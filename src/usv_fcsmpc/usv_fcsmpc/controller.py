@@ -40,7 +40,9 @@ f2, eq. (18)
     literal eq. (18), the boat meets a 30 m circle 300 m dead ahead (or one whose edge is 26 m clear of
     its track) by slowing to 0.5 m/s and stopping ~35 m short, never passing. The ray makes a heading
     that points at an obstacle score 0 whatever the speed, so the boat turns instead. The ray does not
-    enter eq. (19) or the collision test.
+    enter eq. (19) or the collision test. In the bundled ``paper-static`` scenario (30 random circles,
+    400 s): with the ray (200 m) the goal is reached after 309 s, minimum clearance 45.6 m; with 100 m
+    or 0 (literal) the boat crawls (average 1.2 and 1.0 m/s) and has not reached it after 400 s.
 Stand-on targets
     A target whose encounter has ``risk`` and role STAND_ON (LCS, or being overtaken) is left out of f2
     until in extremis, 0 < TCPA <= ``stand_on_extremis_tcpa_s`` (15 s = t_p), so that the own ship keeps
