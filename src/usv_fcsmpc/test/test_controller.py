@@ -29,6 +29,7 @@ def test_open_water_goes_straight_to_the_goal_at_full_speed():
     assert d.delta_cmd == 0.0
     assert d.n_cmd == pytest.approx(MPC.config.n_max_rps)
     assert d.candidate_count == d.quality.shape[0] == 11 * 5  # n is at its maximum: 5 values
+    assert d.candidates.shape == (55, 2) and d.candidates[d.chosen, 0] == d.delta_cmd
     assert d.chosen >= 0 and d.compute_time_s > 0.0
     assert d.predicted_path.shape == (MPC.config.prediction_steps + 1, 2)
     assert np.all(d.safety == MPC.config.d_max_m)

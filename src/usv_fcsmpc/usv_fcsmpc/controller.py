@@ -182,6 +182,11 @@ class Decision:
         """Number c of candidates (eq. 16)."""
         return int(self.candidate_delta.shape[0])
 
+    @property
+    def candidates(self) -> np.ndarray:
+        """The control set as rows (delta [rad], n [r/s]), shape (c, 2)."""
+        return np.column_stack([self.candidate_delta, self.candidate_n])
+
 
 def _finite_float(value: object, what: str) -> float:
     try:
