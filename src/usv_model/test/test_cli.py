@@ -137,3 +137,21 @@ def test_identify_a_1_hz_trial_explains_that_it_is_too_coarse(capsys, tmp_path):
     capsys.readouterr()
     assert main(["identify", str(csv)]) == 2
     _one_line_error(capsys, "slow.csv", "sampled every 1 s, too coarse")
+
+
+def test_validate_model_reports_table1_for_a_turn_and_cycle_errors_for_a_zigzag(capsys, tmp_path):
+    turn, zz, png = tmp_path / "turn.csv", tmp_path / "zz.csv", tmp_path / "val.png"
+    assert main(["maneuver", "turning", "--delta-deg", "10", "--rpm", "2860", "--out", str(turn)]) == 0
+    assert main(["maneuver", "zigzag", "--delta-deg", "10", "--rpm", "2860", "--duration-s", "120",
+                 "--out", str(zz)]) == 0
+    capsys.readouterr()
+    assert main(["validate-model", str(turn), "--json"]) == 0
+    data = _json(capsys)
+    assert data["turning"]["simulation"]["turning_diameter_m"] == pytest.approx(
+        data["turning"]["trial"]["turning_diameter_m"], rel=1e-4)
+    assert main(["validate-model", str(zz), "--json", "--plot", str(png)]) == 0
+    data = _json(capsys)
+    assert data["max_peak_time_error_s"] < 0.01 and data["heading_max_error_deg"] < 0.01
+    assert png.exists()
+    assert main(["validate-model", str(tmp_path / "none.csv")]) == 2
+    _one_line_error(capsys, "usv-cas validate-model: error:", "none.csv")

@@ -11,6 +11,8 @@
 - ``usv-cas identify TRIAL [--json] [--out params.yaml] [--plot fit.png] [--no-refine] [--forgetting F]``:
   identification from a trial CSV or a rosbag2 MCAP bag; ``--json`` prints m11, d11, m22, d22, m33, d33,
   omega_n, zeta, K and ``nrmse`` {u, v, r, delta}.
+- ``usv-cas validate-model TRIAL [--params params.yaml] [--json] [--plot cmp.png]``: re-simulation of a
+  trial and the paper's validation errors (steering-cycle timing, heading; Table 1 for a turn).
 
 Bad input gives one line on stderr (``usv-cas <command>: error: ...``) and exit status 2.
 """
@@ -106,6 +108,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     ident.add_argument("--compare", metavar="YAML",
                        help="reference parameters: also print each identified one's error against them [%%]")
     ident.set_defaults(func=run_identify)
+
+    val = subparsers.add_parser(
+        "validate-model", help="re-simulate a trial with given parameters and report the paper's errors",
+        description="Re-simulate a trial (CSV or bag) under its recorded inputs and report the "
+                    "steering-cycle timing [s] and heading [deg] errors (Sect. III-D); for a turning trial "
+                    "also the Table 1 measures of trial and model.")
+    val.add_argument("trial", metavar="TRIAL", help="trial CSV, or a bag directory / .mcap file")
+    val.add_argument("--params", metavar="YAML", help="model parameters (default: the paper's Lanxin USV)")
+    val.add_argument("--namespace", default=None, help="vessel namespace in a bag, e.g. /usv")
+    val.add_argument("--json", action="store_true", help="print the errors as one JSON object")
+    val.add_argument("--plot", metavar="PNG", help="write the comparison figure (Fig. 8/9)")
+    val.set_defaults(func=run_validate)
 
 
 def _maneuver_common(args: argparse.Namespace, result, command: str) -> int:
@@ -215,4 +229,34 @@ def run_identify(args: argparse.Namespace) -> int:
         print(f"  validation: heading error rms {v['heading_rms_error_deg']:.3f} deg, "
               f"max {v['heading_max_error_deg']:.3f} deg; steering-cycle timing error max "
               f"{v['max_peak_time_error_s']:.3f} s")
+    return 0
+
+
+def run_validate(args: argparse.Namespace) -> int:
+    """Run ``usv-cas validate-model``."""
+    from .trial import read_trial
+    from .validation import validate
+
+    try:
+        params = _load_params(args.params)
+        trial = read_trial(args.trial, namespace=args.namespace)
+        result = validate(trial, params)
+        if args.plot:
+            from . import plots
+
+            plots.plot_validation(trial, result, args.plot)
+    except (UsvModelError, OSError) as exc:
+        return _fail("validate-model", str(exc))
+    summary = result.summary()
+    if args.json:
+        _print_json(summary)
+        return 0
+    print(f"validated {trial.source} ({len(trial)} samples, {trial.duration_s:.1f} s)")
+    for key, value in summary.items():
+        if isinstance(value, float) and math.isfinite(value):
+            print(f"  {key}: {value:.4f}")
+    print("  NRMSE   " + ", ".join(f"{k} {v:.4f}" for k, v in result.nrmse.items()))
+    if result.turning is not None:
+        for key, value in result.turning["trial"].items():
+            print(f"  {key}: trial {value:.4f}, model {result.turning['simulation'][key]:.4f}")
     return 0

@@ -118,6 +118,52 @@ def _physical_histories(result: IdentificationResult) -> dict[str, tuple[np.ndar
     return out
 
 
+def _comparison(ax, tr, sim: np.ndarray) -> None:
+    """Draw data against re-simulation on a (3, 2) grid of axes (Fig. 8 (c) and (d))."""
+    angles = ax[0, 0]
+    angles.plot(tr.t, np.degrees(tr.delta_cmd), "k--", lw=0.8, label="delta_r")
+    angles.plot(tr.t, np.degrees(tr.delta), lw=1.0, label="delta data")
+    angles.plot(tr.t, np.degrees(sim[:, DELTA]), lw=1.0, label="delta model")
+    angles.set_ylabel("propulsion angle [deg]")
+    angles.set_xlabel("t [s]")
+    angles.legend(loc="best")
+    window = min(float(tr.t[-1]), float(tr.t[0]) + DETAIL_WINDOW_S)
+    angles.set_xlim(float(tr.t[0]), window)
+    angles.set_title(f"Fig. 8(c): propulsion angle (first {window - tr.t[0]:.0f} s)")
+    heading = ax[0, 1]
+    heading.plot(tr.t, np.degrees(tr.psi - tr.psi[0]), lw=1.0, label="data")
+    heading.plot(tr.t, np.degrees(sim[:, PSI] - tr.psi[0]), lw=1.0, label="model")
+    heading.set_ylabel("heading change [deg]")
+    heading.set_xlabel("t [s]")
+    heading.legend(loc="best")
+    heading.set_xlim(float(tr.t[0]), window)
+    heading.set_title(f"heading (first {window - tr.t[0]:.0f} s)")
+    series = ((ax[1, 0], U, "u", "u [m/s]", 1.0), (ax[1, 1], V, "v", "v [m/s]", 1.0),
+              (ax[2, 0], R, "r", "r [deg/s]", 180.0 / math.pi))
+    for axis, idx, name, label, scale in series:
+        axis.plot(tr.t, getattr(tr, name) * scale, lw=0.8, label="data")
+        axis.plot(tr.t, sim[:, idx] * scale, lw=1.0, label="model")
+        axis.set_ylabel(label)
+        axis.set_xlabel("t [s]")
+        axis.legend(loc="best")
+    ax[1, 0].set_title("Fig. 8(d): state quantities")
+    err = ax[2, 1]
+    err.plot(tr.t, np.degrees(sim[:, PSI] - tr.psi), lw=1.0)
+    err.set_ylabel("heading error model - data [deg]")
+    err.set_xlabel("t [s]")
+
+
+def plot_validation(trial, validation: ValidationResult, path: str | Path, title: str = "") -> Path:
+    """Fig. 8/9 style: a trial against its re-simulation, with the paper's error figures in the title."""
+    fig, ax = _figure(3, 2, (13.0, 10.5))
+    _comparison(ax, trial.unwrapped(), validation.simulated)
+    v = validation.summary()
+    fig.suptitle(f"{title or trial.source}: heading error rms {v['heading_rms_error_deg']:.3f} deg, max "
+                 f"{v['heading_max_error_deg']:.3f} deg; steering-cycle timing error max "
+                 f"{v['max_peak_time_error_s']:.3f} s")
+    return _save(fig, path)
+
+
 def plot_identification(result: IdentificationResult, validation: ValidationResult | None, path: str | Path
                         ) -> Path:
     """
@@ -149,35 +195,5 @@ def plot_identification(result: IdentificationResult, validation: ValidationResu
             lines.append(f"max cycle timing error {np.max(np.abs(validation.peak_time_errors_s)):.3f} s")
     text.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=9)
     text.set_title("refined (output error)" if result.refined else "RLS only")
-    angles = ax[1, 0]
-    angles.plot(tr.t, np.degrees(tr.delta_cmd), "k--", lw=0.8, label="delta_r")
-    angles.plot(tr.t, np.degrees(tr.delta), lw=1.0, label="delta data")
-    angles.plot(tr.t, np.degrees(sim[:, DELTA]), lw=1.0, label="delta model")
-    angles.set_ylabel("propulsion angle [deg]")
-    angles.set_xlabel("t [s]")
-    angles.legend(loc="best")
-    window = min(float(tr.t[-1]), float(tr.t[0]) + DETAIL_WINDOW_S)
-    angles.set_xlim(float(tr.t[0]), window)
-    angles.set_title(f"Fig. 8(c): propulsion angle (first {window - tr.t[0]:.0f} s)")
-    heading = ax[1, 1]
-    heading.plot(tr.t, np.degrees(tr.psi - tr.psi[0]), lw=1.0, label="data")
-    heading.plot(tr.t, np.degrees(sim[:, PSI] - tr.psi[0]), lw=1.0, label="model")
-    heading.set_ylabel("heading change [deg]")
-    heading.set_xlabel("t [s]")
-    heading.legend(loc="best")
-    heading.set_xlim(float(tr.t[0]), window)
-    heading.set_title(f"heading (first {window - tr.t[0]:.0f} s)")
-    series = ((ax[2, 0], U, "u", "u [m/s]", 1.0), (ax[2, 1], V, "v", "v [m/s]", 1.0),
-              (ax[3, 0], R, "r", "r [deg/s]", 180.0 / math.pi))
-    for axis, idx, name, label, scale in series:
-        axis.plot(tr.t, getattr(tr, name) * scale, lw=0.8, label="data")
-        axis.plot(tr.t, sim[:, idx] * scale, lw=1.0, label="model")
-        axis.set_ylabel(label)
-        axis.set_xlabel("t [s]")
-        axis.legend(loc="best")
-    ax[2, 0].set_title("Fig. 8(d): state quantities")
-    err = ax[3, 1]
-    err.plot(tr.t, np.degrees(sim[:, PSI] - tr.psi), lw=1.0)
-    err.set_ylabel("heading error model - data [deg]")
-    err.set_xlabel("t [s]")
+    _comparison(ax[1:], tr, sim)
     return _save(fig, path)
