@@ -137,6 +137,9 @@ def _comparison(ax, tr, sim: np.ndarray) -> None:
     heading.set_xlabel("t [s]")
     heading.legend(loc="best")
     heading.set_xlim(float(tr.t[0]), window)
+    shown = np.degrees(np.concatenate([tr.psi, sim[:, PSI]])[np.tile(tr.t <= window, 2)] - tr.psi[0])
+    pad = 0.05 * max(float(np.ptp(shown)), 1.0)
+    heading.set_ylim(float(shown.min()) - pad, float(shown.max()) + pad)
     heading.set_title(f"heading (first {window - tr.t[0]:.0f} s)")
     series = ((ax[1, 0], U, "u", "u [m/s]", 1.0), (ax[1, 1], V, "v", "v [m/s]", 1.0),
               (ax[2, 0], R, "r", "r [deg/s]", 180.0 / math.pi))
@@ -158,9 +161,11 @@ def plot_validation(trial, validation: ValidationResult, path: str | Path, title
     fig, ax = _figure(3, 2, (13.0, 10.5))
     _comparison(ax, trial.unwrapped(), validation.simulated)
     v = validation.summary()
-    fig.suptitle(f"{title or trial.source}: heading error rms {v['heading_rms_error_deg']:.3f} deg, max "
-                 f"{v['heading_max_error_deg']:.3f} deg; steering-cycle timing error max "
-                 f"{v['max_peak_time_error_s']:.3f} s")
+    text = (f"{title or trial.source}: heading error rms {v['heading_rms_error_deg']:.3f} deg, max "
+            f"{v['heading_max_error_deg']:.3f} deg")
+    if math.isfinite(v["max_peak_time_error_s"]):
+        text += f"; steering-cycle timing error max {v['max_peak_time_error_s']:.3f} s"
+    fig.suptitle(text)
     return _save(fig, path)
 
 
@@ -181,7 +186,7 @@ def plot_identification(result: IdentificationResult, validation: ValidationResu
         curves.plot(t, values / ref, lw=1.0, label=name)
     curves.set_ylim(0.5, 1.5)
     curves.set_xlabel("t [s]")
-    curves.set_ylabel("RLS estimate / final value")
+    curves.set_ylabel("RLS running estimate / identified value")
     curves.set_title("identification curves (Fig. 7)")
     curves.legend(loc="best", ncol=3, fontsize="small")
     text = ax[0, 1]
