@@ -4,11 +4,11 @@ Timing benchmark of one FCS-MPC decision (issue 5, ``usv-cas bench``).
 Three measurements in one process, on seeded synthetic worlds (NED, SI):
 
 (a) ``paper_set``: the Table 2 control set (delta_d 1 deg, n_d 1.7 r/s: 99 candidates) with 30 static
-    circles (radius 5-15 m, 60-200 m from the own ship) and 3 targets (150-300 m away, 5-10 m/s)
-    within the distance range, own ship at 6-10 m/s.
-(b) ``large_set``: delta_d 0.25 deg and n_d 0.56 r/s (41 x 25 = 1025 candidates), 100 targets within
-    the 500 m detection area and 500 static circles (radius 5-30 m) scattered over a 2 km x 2 km chart
-    around the own ship.
+    circles (radius 5-15 m, 60-200 m from the own ship) and 3 targets (150-300 m away, 5-10 m/s, random
+    courses) within the distance range, own ship at 5-8.5 m/s in a random direction.
+(b) ``large_set``: delta_d 0.25 deg and n_d 0.56 r/s (41 x 25 = 1025 candidates where n is not clipped
+    by eq. 15), 100 targets 100-500 m away (inside the detection area) and 500 static circles (radius
+    5-30 m) scattered over a 2 km x 2 km chart around the own ship.
 (c) ``reference``: :func:`usv_fcsmpc.reference.reference_decision` (a per-candidate Python loop over
     rk4_step and the same quality function) on the worlds of (a); its median over that of (a) is
     ``speedup_vs_reference``.
@@ -52,7 +52,7 @@ class World:
 
 
 def _own_state(rng: np.random.Generator) -> np.ndarray:
-    speed = rng.uniform(6.0, 10.0)
+    speed = rng.uniform(5.0, 8.5)  # n + n_dot Dt stays below n_max: the full 99 (1025) candidates
     return initial_state(psi=rng.uniform(0.0, 2.0 * math.pi), u=speed, n=thruster_speed_for_surge(speed),
                          delta=math.radians(rng.uniform(-10.0, 10.0)))
 
@@ -72,7 +72,7 @@ def _targets(rng: np.random.Generator, count: int, r_min: float, r_max: float) -
     out = []
     for k in range(count):
         x, y = rho[k] * math.cos(ang[k]), rho[k] * math.sin(ang[k])
-        course = math.atan2(-y, -x) + rng.uniform(-0.6, 0.6)  # roughly towards the own ship
+        course = rng.uniform(0.0, 2.0 * math.pi)
         out.append(VesselState(float(x), float(y), course % (2.0 * math.pi), float(rng.uniform(5.0, 10.0)),
                                3.51, f"t{k}"))
     return tuple(out)
@@ -103,7 +103,7 @@ def large_worlds(seed: int = 1) -> list[World]:
         obstacles = tuple(CircleObstacle(float(a), float(b), float(r), f"o{k}")
                           for k, ((a, b), r) in enumerate(zip(xy, radius, strict=True)))
         goal = (float(1000.0 * math.cos(state[2])), float(1000.0 * math.sin(state[2])))
-        worlds.append(World(state, _targets(rng, 100, 60.0, 500.0), obstacles, goal))
+        worlds.append(World(state, _targets(rng, 100, 100.0, 500.0), obstacles, goal))
     return worlds
 
 
@@ -136,13 +136,19 @@ def _time(decide: Callable[[World], object], worlds: list[World], decisions: int
     return times
 
 
+def _emergency_share(decide: Callable[[World], object], worlds: list[World]) -> float:
+    """Share of the worlds whose decision is an emergency (nothing survives eq. 19)."""
+    return round(sum(int(getattr(decide(w), "mode", 0)) == 1 for w in worlds) / len(worlds), 3)
+
+
 def run_benchmark(decisions: int = 200, reference_decisions: int = 20,
                   progress: Callable[[str], None] | None = None) -> dict[str, object]:
     """
     Run (a), (b) and (c); return the ``--json`` report.
 
     Keys: ``paper_set``, ``large_set``, ``reference`` (each ``candidates``, ``median_ms``, ``p99_ms``,
-    ``decisions``), ``speedup_vs_reference``, and ``reference_agrees`` (fraction of the reference's
+    ``decisions``; the first two also ``emergency_worlds``, the share of the worlds in which nothing
+    survives eq. 19), ``speedup_vs_reference``, and ``reference_agrees`` (fraction of the reference's
     decisions, warm-up included, whose command equals the controller's on the same world).
     """
     report: dict[str, object] = {}
@@ -154,7 +160,7 @@ def run_benchmark(decisions: int = 200, reference_decisions: int = 20,
 
     c_paper = decide_paper(pw[0]).candidate_count
     paper = Timing(c_paper, _time(decide_paper, pw, decisions, progress, "paper_set"))
-    report["paper_set"] = paper.as_dict()
+    report["paper_set"] = paper.as_dict() | {"emergency_worlds": _emergency_share(decide_paper, pw)}
 
     lw = large_worlds()
     big = FcsMpc(LARGE_CONFIG)
@@ -164,7 +170,7 @@ def run_benchmark(decisions: int = 200, reference_decisions: int = 20,
 
     c_large = decide_large(lw[0]).candidate_count
     large = Timing(c_large, _time(decide_large, lw, decisions, progress, "large_set"))
-    report["large_set"] = large.as_dict()
+    report["large_set"] = large.as_dict() | {"emergency_worlds": _emergency_share(decide_large, lw)}
 
     answers: list[tuple[World, float, float]] = []
 
