@@ -378,7 +378,8 @@ def _params_from_regressions(reg: dict[str, RegressionResult], prior: ModelParam
         if not gain > 0.0:
             raise IdentificationError(
                 f"{source}: {name} regression gives a non-positive input gain {gain:.3g}: the data are "
-                "not exciting enough (or inputs delta, n are wrong)")
+                "not exciting enough, the inputs delta and n are wrong, or unmodelled forces (wind, "
+                "current, waves) dominate; identify from a zig-zag from rest in calm water")
     values["m11"], values["d11"] = 1.0 / b_u, a_u / b_u
     values["m22"], values["d22"] = 1.0 / b_v, a_v / b_v
     values["m33"], values["d33"] = 1.0 / b_r, a_r / b_r
