@@ -51,8 +51,9 @@ Stand-on targets
 Eq. (19)
     V_p is the predicted speed sqrt(u^2 + v^2) at the end of the prediction; V-dot is the model's
     deceleration at n = 0 from that speed, d11 V / m11 (eq. 6 without thrust), hence
-    d_stop = m11 V / (2 d11) (1.56 s x V for the paper's hull). A candidate is eliminated when
-    d_stop > do_i, and also when do_i <= 0 (a predicted collision).
+    d_stop = m11 V / (2 d11) (1.56 s x V for the paper's hull; 0 at rest). A candidate is eliminated
+    when d_stop > do_i, and also when do_i <= 0 (a predicted collision), with do_i here the clearance
+    over the prediction alone (without the look-ahead ray).
 f3, eq. (20)
     Active when at least one encounter has ``risk`` (eq. 13, judged by the COLREGs layer) and is HO or
     RCS; then f3 = delta_i - delta for delta_i > delta, else 0, with delta the current command delta_r.
