@@ -114,12 +114,31 @@ def test_noisy_round_trip_with_a_noisy_compass_too_is_within_5_percent(zigzag):
     _assert_within(result.params, 5.0)
 
 
-def test_equation_error_rls_is_biased_by_noise_and_refinement_removes_it(noisy_fit):
-    rls = noisy_fit.rls_params
-    refined = noisy_fit.params
-    rls_err = max(abs(v) for v in relative_errors(rls, TRUTH).values())
-    refined_err = max(abs(v) for v in relative_errors(refined, TRUTH).values())
-    assert rls_err > 5.0 > refined_err
+def _worst(params: ModelParams) -> float:
+    return max(abs(v) for v in relative_errors(params, TRUTH).values())
+
+
+def test_equation_error_rls_is_biased_by_noise_compensation_and_refinement_remove_it(noisy, noisy_fit):
+    plain = identify(noisy, refine=False, bias_compensation=False).params
+    assert _worst(plain) > 15.0                      # errors in variables
+    assert _worst(noisy_fit.rls_params) < 15.0       # bias-compensated RLS
+    assert _worst(noisy_fit.params) < 1.5            # output-error refinement
+
+
+def test_three_times_the_issue_noise_still_identifies_within_5_percent(zigzag):
+    noise = SensorNoise(position_m=1.5, surge_mps=0.06, sway_mps=0.06, yaw_rate_radps=math.radians(0.6),
+                        delta_rad=math.radians(0.6))
+    result = identify(zigzag.with_noise(noise, seed=2))
+    _assert_within(result.params, 5.0)
+
+
+def test_noise_estimate_from_second_differences_recovers_sigma(zigzag):
+    from usv_model.identification import noise_sigma
+
+    noisy = zigzag.with_noise(SensorNoise(), seed=3)
+    assert noise_sigma(noisy.u) == pytest.approx(0.02, rel=0.05)
+    assert noise_sigma(noisy.r) == pytest.approx(math.radians(0.2), rel=0.05)
+    assert noise_sigma(zigzag.v) < 1e-3  # a smooth signal reads as (almost) noise-free
 
 
 def test_forgetting_factor_tracks_and_still_recovers_noise_free_parameters(zigzag):

@@ -32,12 +32,17 @@ Two stages:
    start; windows overlap. It is a linear filter applied to both sides of the ODE (a state-variable
    filter in disguise), so it keeps the paper's linear-in-parameters regression and its RLS.
 
+   Noise. Noise on the regressors attenuates equation-error estimates (errors in variables). The
+   noise of each measured signal is estimated from its second differences and the bias is removed
+   (bias-compensated least squares, applied to the final RLS estimate); the RLS running estimates of
+   Fig. 7 stay uncompensated.
+
    Coupling. The paper estimates each MISO subsystem with its Coriolis coefficient free
    (``coupling="free"``). In sway, u r and tau_v are nearly collinear (they differ by the small d22 v),
    so with noisy data that regression breaks down; by default (``coupling="structured"``) surge is
    estimated freely and the Coriolis terms of sway and yaw are then written with the masses already
-   found. Noise-free, both are unbiased (< 0.3 %); with the issue's noise the structured RLS is still
-   biased by tens of percent in m22, m33, d33, omega_n, zeta, which is what stage 2 removes.
+   found. Noise-free, both are unbiased (< 0.3 %); with the issue's noise the bias-compensated
+   structured estimate is within about 10 %, which stage 2 then removes.
 
 2. Output-error refinement (default). Equation-error RLS is biased by noise on its regressors
    (errors in variables); the cure is to simulate the model over the trial with the same RK4 kernels
@@ -110,7 +115,7 @@ class RegressionResult:
     regressors : tuple of str
         Names of the coefficients in ``theta``.
     theta : ndarray, shape (p,)
-        Final RLS estimate.
+        Final estimate (RLS, bias-compensated for measurement noise unless disabled).
     history : ndarray, shape (rows, p)
         The estimate after each row (the identification curves of Fig. 7).
     history_t : ndarray, shape (rows,)
@@ -119,6 +124,8 @@ class RegressionResult:
         2-norm condition number of the column-normalised regressor matrix.
     residual_rms : float
         RMS of the final equation error (in the units of the filtered equation).
+    theta_rls : ndarray, shape (p,)
+        The plain RLS estimate before bias compensation (equal to ``theta`` without it).
     """
 
     name: str
@@ -128,6 +135,7 @@ class RegressionResult:
     history_t: np.ndarray = field(repr=False)
     condition_number: float
     residual_rms: float
+    theta_rls: np.ndarray = field(repr=False)
 
 
 @dataclass(frozen=True)
@@ -290,8 +298,19 @@ def _uniform(trial: Trial) -> Trial:
     return Trial(t=t, delta_cmd=trial.delta_cmd[idx], source=f"{trial.source} (resampled to {h:g} s)", **cols)
 
 
+def noise_sigma(y: np.ndarray) -> float:
+    """
+    Robust estimate of the white measurement noise on a smooth sampled signal ``y``.
+
+    The second difference of white noise of variance s^2 has variance 6 s^2, while a smooth signal's
+    second difference is small at 10 Hz; the median absolute deviation keeps transients out.
+    """
+    d = y[2:] - 2.0 * y[1:-1] + y[:-2]
+    return float(1.4826 * np.median(np.abs(d - np.median(d))) / math.sqrt(6.0))
+
+
 def _regressions(trial: Trial, params: ModelParams, window_s: float, forgetting: float,
-                 coupling: str = "structured") -> dict[str, RegressionResult]:
+                 coupling: str = "structured", bias_compensation: bool = True) -> dict[str, RegressionResult]:
     h = trial.sample_period_s
     m = round(window_s / h) + 1
     if m < 5:
@@ -309,43 +328,69 @@ def _regressions(trial: Trial, params: ModelParams, window_s: float, forgetting:
         # integral over each window of kernel * signal (trapezoid; the kernels vanish at both ends)
         return np.correlate(signal, kernel, mode="valid")
 
+    def var(kernel: np.ndarray, sample_var: np.ndarray | float) -> np.ndarray:
+        # variance of integ(kernel, noise) per row for white noise of the given per-sample variance
+        sample_var = np.broadcast_to(np.asarray(sample_var, dtype=np.float64), trial.t.shape)
+        return np.correlate(sample_var, kernel * kernel, mode="valid")
+
     thrust = params.k_thrust * trial.n**2
     tau_u = thrust * np.cos(trial.delta)
     tau_v = thrust * np.sin(trial.delta)
     tau_r = tau_v * 0.5 * params.length_m
-    u, v, r = trial.u, trial.v, trial.r
+    u, v, r, delta = trial.u, trial.v, trial.r, trial.delta
     delta_r = _slew_limited_command(trial, params)
     t_end = trial.t[m - 1:]
+    rows = t_end.size
+    if bias_compensation:
+        su2, sv2, sr2, sd2 = (noise_sigma(x) ** 2 for x in (u, v, r, delta))
+    else:
+        su2 = sv2 = sr2 = sd2 = 0.0
+    # noise variances of the thrust components from the propulsion-angle noise (first order)
+    var_tau_u = (thrust * np.sin(delta)) ** 2 * sd2
+    var_tau_v = (thrust * np.cos(delta)) ** 2 * sd2
+    var_tau_r = var_tau_v * (0.5 * params.length_m) ** 2
+    none = np.zeros(3)
+    gear_cross = rows * sd2 * np.array([float(np.sum(ddw_h * dw_h)), -float(np.sum(ddw_h * w_h)), 0.0])
+    # spec: lhs, regressor columns, labels, per-row noise variance of each column, E[lhs noise x column
+    # noise] summed over rows (only the gear has one: its lhs and omega_n^2 column share delta's noise)
     specs = {
         "surge": (-integ(dw_h, u), [-integ(w_h, u), integ(w_h, v * r), integ(w_h, tau_u)],
-                  ("d11/m11", "m22/m11", "1/m11")),
-        "steering_gear": (integ(ddw_h, trial.delta),
-                          [integ(dw_h, trial.delta), -integ(w_h, trial.delta), integ(w_h, delta_r)],
-                          ("2*zeta*omega_n", "omega_n^2", "K*omega_n^2")),
+                  ("d11/m11", "m22/m11", "1/m11"),
+                  [var(w_h, su2), var(w_h, sv2 * r**2 + v**2 * sr2), var(w_h, var_tau_u)], none),
+        "steering_gear": (integ(ddw_h, delta), [integ(dw_h, delta), -integ(w_h, delta), integ(w_h, delta_r)],
+                          ("2*zeta*omega_n", "omega_n^2", "K*omega_n^2"),
+                          [var(dw_h, sd2), var(w_h, sd2), np.zeros(rows)],
+                          gear_cross),
     }
     if coupling == "free":
         specs["sway"] = (-integ(dw_h, v), [-integ(w_h, v), integ(w_h, u * r), integ(w_h, tau_v)],
-                         ("d22/m22", "-m11/m22", "1/m22"))
+                         ("d22/m22", "-m11/m22", "1/m22"),
+                         [var(w_h, sv2), var(w_h, su2 * r**2 + u**2 * sr2), var(w_h, var_tau_v)], none)
         specs["yaw"] = (-integ(dw_h, r), [-integ(w_h, r), integ(w_h, u * v), integ(w_h, tau_r)],
-                        ("d33/m33", "(m11-m22)/m33", "1/m33"))
+                        ("d33/m33", "(m11-m22)/m33", "1/m33"),
+                        [var(w_h, sr2), var(w_h, su2 * v**2 + u**2 * sv2), var(w_h, var_tau_r)], none)
     out = _solve(specs, trial.source, forgetting, t_end)
     if coupling == "free":
         return out
     # structured: the Coriolis terms of sway and yaw carry masses already identified upstream
     m11 = 1.0 / out["surge"].theta[2] if out["surge"].theta[2] > 0.0 else math.nan
     force_v = tau_v - m11 * u * r
-    out.update(_solve({"sway": (-integ(dw_h, v), [-integ(w_h, v), integ(w_h, force_v)],
-                                ("d22/m22", "1/m22"))}, trial.source, forgetting, t_end))
+    var_force_v = var_tau_v + m11**2 * (su2 * r**2 + u**2 * sr2)
+    out.update(_solve({"sway": (-integ(dw_h, v), [-integ(w_h, v), integ(w_h, force_v)], ("d22/m22", "1/m22"),
+                                [var(w_h, sv2), var(w_h, var_force_v)], none[:2])},
+                      trial.source, forgetting, t_end))
     m22 = 1.0 / out["sway"].theta[1] if out["sway"].theta[1] > 0.0 else math.nan
     moment_r = tau_r + (m11 - m22) * u * v
-    out.update(_solve({"yaw": (-integ(dw_h, r), [-integ(w_h, r), integ(w_h, moment_r)],
-                               ("d33/m33", "1/m33"))}, trial.source, forgetting, t_end))
+    var_moment_r = var_tau_r + (m11 - m22) ** 2 * (su2 * v**2 + u**2 * sv2)
+    out.update(_solve({"yaw": (-integ(dw_h, r), [-integ(w_h, r), integ(w_h, moment_r)], ("d33/m33", "1/m33"),
+                               [var(w_h, sr2), var(w_h, var_moment_r)], none[:2])},
+                      trial.source, forgetting, t_end))
     return out
 
 
 def _solve(specs: dict, source: str, forgetting: float, t_end: np.ndarray) -> dict[str, RegressionResult]:
     out = {}
-    for name, (lhs, cols, labels) in specs.items():
+    for name, (lhs, cols, labels, col_var, lhs_cross) in specs.items():
         phi = np.column_stack(cols)
         if not np.all(np.isfinite(phi)):
             raise IdentificationError(f"{source}: {name} regression: upstream masses are not physical")
@@ -361,10 +406,39 @@ def _solve(specs: dict, source: str, forgetting: float, t_end: np.ndarray) -> di
             warnings.warn(
                 f"{source}: {name} regression is ill-conditioned (condition number {cond:.3g} > "
                 f"{COND_WARN:g}); its estimate is unreliable", IllConditionedWarning, stacklevel=3)
+        theta_rls = theta
+        # the RLS estimate with forgetting weighs row k by lambda^(rows-1-k); compensate alike
+        weights = forgetting ** np.arange(lhs.size - 1, -1, -1, dtype=np.float64)
+        noise_var = np.array([float(np.sum(weights * c)) for c in col_var])
+        cross = np.asarray(lhs_cross, dtype=np.float64) * (float(np.sum(weights)) / lhs.size)
+        theta = _bias_compensated(phi * np.sqrt(weights)[:, None], lhs * np.sqrt(weights), noise_var, cross,
+                                  theta_rls)
         resid = lhs - phi @ theta
         rms = float(np.sqrt(np.mean(resid**2)))
-        out[name] = RegressionResult(name, labels, theta, hist, t_end, cond, rms)
+        out[name] = RegressionResult(name, labels, theta, hist, t_end, cond, rms, theta_rls)
     return out
+
+
+def _bias_compensated(phi: np.ndarray, lhs: np.ndarray, noise_var: np.ndarray, lhs_cross: np.ndarray,
+                      theta_rls: np.ndarray) -> np.ndarray:
+    """
+    Bias-compensated least squares: theta = (Phi'Phi - N)^-1 (Phi'y - c).
+
+    ``N`` (diagonal, ``noise_var``) is the summed noise variance of each regressor column and ``c``
+    (``lhs_cross``) the summed covariance of the left-hand side's noise with each column's. This removes
+    the errors-in-variables attenuation of equation-error least squares; if the compensated normal
+    matrix is not positive definite (noise overestimated) the RLS estimate is kept.
+    """
+    if not np.any(noise_var) and not np.any(lhs_cross):
+        return theta_rls
+    scale = np.sqrt(np.sum(phi * phi, axis=0))
+    a = (phi.T @ phi - np.diag(noise_var)) / np.outer(scale, scale)
+    b = (phi.T @ lhs - lhs_cross) / scale
+    try:
+        np.linalg.cholesky(a)
+    except np.linalg.LinAlgError:
+        return theta_rls
+    return np.linalg.solve(a, b) / scale
 
 
 def _params_from_regressions(reg: dict[str, RegressionResult], prior: ModelParams, source: str
@@ -499,7 +573,8 @@ def _fit_quality(sim: np.ndarray, trial: Trial) -> dict[str, float]:
 
 
 def identify(trial: Trial, prior: ModelParams | None = None, refine: bool = True, forgetting: float = 1.0,
-             window_s: float = DEFAULT_WINDOW_S, coupling: str = "structured") -> IdentificationResult:
+             window_s: float = DEFAULT_WINDOW_S, coupling: str = "structured", bias_compensation: bool = True
+             ) -> IdentificationResult:
     """
     Identify m11, d11, m22, d22, m33, d33, omega_n, zeta, K from a trial.
 
@@ -522,6 +597,10 @@ def identify(trial: Trial, prior: ModelParams | None = None, refine: bool = True
         the sway and yaw Coriolis terms with the masses already found (m11 for sway, m11 and m22 for
         yaw): in sway, u r and tau_v are nearly collinear (their difference is the small d22 v), so
         with noisy data the free regression breaks down (errors in variables).
+    bias_compensation : bool
+        Correct the RLS estimate for the noise on its regressors (errors in variables), with the noise
+        of u, v, r, delta estimated from the data (:func:`noise_sigma`) (default). Without it the RLS
+        estimate of m22, m33, d33, omega_n, zeta is biased by tens of percent at the issue's noise.
 
     Raises
     ------
@@ -559,7 +638,7 @@ def identify(trial: Trial, prior: ModelParams | None = None, refine: bool = True
             "separated from d11; start the zig-zag from rest")
     if coupling not in ("structured", "free"):
         raise IdentificationError(f"coupling must be 'structured' or 'free', got {coupling!r}")
-    regressions = _regressions(trial, prior, window_s, forgetting, coupling)
+    regressions = _regressions(trial, prior, window_s, forgetting, coupling, bias_compensation)
     rls_params, check = _params_from_regressions(regressions, prior, trial.source)
     oe = _OutputErrorModel(trial, prior)
     x = oe.initial_guess(rls_params)
