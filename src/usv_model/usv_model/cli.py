@@ -207,9 +207,9 @@ def run_identify(args: argparse.Namespace) -> int:
         keys = ("m11", "d11", "m22", "d22", "m33", "d33", "omega_n", "zeta", "K", "nrmse")
         _print_json({k: summary[k] for k in keys})
     else:
+        method = "bias-compensated RLS" + (" + output-error refinement" if result.refined else " only")
         print(f"identified from {trial.source} ({len(result.trial)} samples, "
-              f"{result.trial.duration_s:.1f} s, "
-              f"{'RLS + output-error refinement' if result.refined else 'RLS only'})")
+              f"{result.trial.duration_s:.1f} s, {method})")
         names = {"K": "gain_k"}
         for key in ("m11", "d11", "m22", "d22", "m33", "d33", "omega_n", "zeta", "K"):
             line = f"  {key:8s} {summary[key]:12.6g}"

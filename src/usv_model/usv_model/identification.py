@@ -13,8 +13,9 @@ Two stages:
        delta'' = -2 zeta omega_n delta' - omega_n^2 delta + K omega_n^2 delta_r
 
    with tau from eq. (7), T = k_T n^2 (L and k_T given). Masses follow from the input gains
-   (m11 = 1/b_u, ...), dampings from the pole coefficients (d11 = a_u m11, ...); the Coriolis
-   coefficients are estimated freely and reported as a consistency check.
+   (m11 = 1/b_u, ...), dampings from the pole coefficients (d11 = a_u m11, ...); a Coriolis
+   coefficient estimated freely (surge; all three with ``coupling="free"``) is reported beside the
+   value the identified masses imply, as a consistency check.
 
    Discretisation. The paper's Euler form, eq. (10), replaces y' by (y(k+1) - y(k))/h; at 10 Hz with
    m22/d22 = 0.28 s and m33/d33 = 0.18 s this misreads d/m of a free decay by about 16 %
@@ -44,13 +45,15 @@ Two stages:
    found. Noise-free, both are unbiased (< 0.3 %); with the issue's noise the bias-compensated
    structured estimate is within about 10 %, which stage 2 then removes.
 
-2. Output-error refinement (default). Equation-error RLS is biased by noise on its regressors
-   (errors in variables); the cure is to simulate the model over the trial with the same RK4 kernels
-   as everything else (:func:`usv_model.dynamics.simulate_series`), driven by the recorded command
-   delta_cmd and thruster speed n, and to fit the simulated u, v, r, delta and heading psi to the
-   measured ones with ``scipy.optimize.least_squares`` (log-parameters, starting from the RLS
-   estimate). The initial u, v, r, delta and a heading offset are estimated with the parameters, and
-   a second pass weights each output by its residual RMS (maximum likelihood for white noise).
+2. Output-error refinement (default). Even bias-compensated, equation error uses the noisy
+   signals as regressors and is far from efficient (errors of several percent at the issue's noise,
+   from the near-collinearity above); the standard cure is to simulate the model over the trial with
+   the same RK4 kernels as everything else (:func:`usv_model.dynamics.simulate_series`), driven by
+   the recorded command delta_cmd and thruster speed n, and to fit the simulated u, v, r, delta and
+   heading psi to the measured ones with ``scipy.optimize.least_squares`` (log-parameters, starting
+   from the RLS estimate). The initial u, v, r, delta and a heading offset are estimated with the
+   parameters, and a second pass weights each output by its residual RMS (maximum likelihood for
+   white noise).
 
 Fit quality is the NRMSE of each output: RMS(simulated - measured) / std(measured).
 """
