@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import csv
+import itertools
 import json
 from pathlib import Path
 
@@ -50,6 +51,22 @@ def test_short_scenario_reaches_its_goal_without_collision():
     assert rows["speed_mps"]["max"] <= 11.2 and rows["thruster_speed_rpm"]["max"] <= 4000.0
     assert -30.0 <= rows["propulsion_angle_deg"]["min"] <= rows["propulsion_angle_deg"]["max"] <= 30.0
     assert rows["distance_m"]["max"] <= 200.0
+
+
+def test_ais_reports_reach_the_cas_as_dead_reckoned_tracks():
+    log = run_scenario(parse_scenario(SHORT, "short.yaml"))
+    reports = [r for _k, batch in log.reports for r in batch if r.id == "DO1"]
+    gaps = {round(b.stamp_s - a.stamp_s, 6) for a, b in itertools.pairwise(reports)}
+    assert gaps == {10.0}                                  # DO1 at 6 m/s: 11.7 kn, Class A every 10 s
+    ages = [tr.age_s for step in log.decisions["OV"] for tr in step.tracks]
+    assert ages and max(ages) > 5.0                        # tracks between reports are dead-reckoned
+    tracked = [tr.state for step in log.decisions["OV"] for tr in step.tracks]
+    truth = {round(float(t), 1): (x, y) for t, x, y in zip(log.t, log.vessels["DO1"].x, log.vessels["DO1"].y,
+                                                            strict=True)}
+    step = next(s for s in log.decisions["OV"] if s.tracks and s.tracks[0].age_s > 5.0)
+    x, y = truth[round(step.t, 1)]
+    assert (step.tracks[0].state.x, step.tracks[0].state.y) == pytest.approx((x, y), abs=1e-6)
+    assert tracked
 
 
 def test_same_scenario_and_seed_give_an_identical_trajectory(tmp_path: Path):
