@@ -37,7 +37,8 @@ def main() -> int:
     from usv_msgs.msg import OwnShipState, PodCommand
 
     if not in_private_netns():
-        print("bench_graph: run inside a private network namespace (bash scripts/bench_graph.sh)", file=sys.stderr)
+        print("bench_graph: run inside a private network namespace (bash scripts/bench_graph.sh)",
+              file=sys.stderr)
         return 2
     ratios, latencies = [], []
     for run in range(args.runs):
@@ -49,10 +50,10 @@ def main() -> int:
         lat: list[float] = []
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 
-        def on_state(msg, state_at=state_at) -> None:  # noqa: ANN001
+        def on_state(msg, state_at=state_at) -> None:
             state_at.setdefault(stamp_nanoseconds(msg.header.stamp), time.perf_counter())
 
-        def on_cmd(msg, state_at=state_at, lat=lat) -> None:  # noqa: ANN001
+        def on_cmd(msg, state_at=state_at, lat=lat) -> None:
             t = state_at.get(stamp_nanoseconds(msg.state_stamp))
             if t is not None and not msg.safe_stop:
                 lat.append(time.perf_counter() - t)
@@ -63,7 +64,7 @@ def main() -> int:
         executor.add_node(node)
         stop = threading.Event()
 
-        def spin(executor=executor, stop=stop) -> None:  # noqa: ANN001
+        def spin(executor=executor, stop=stop) -> None:
             while not stop.is_set():
                 executor.spin_once(timeout_sec=0.01)
 
@@ -72,7 +73,8 @@ def main() -> int:
         with tempfile.TemporaryDirectory() as tmp:
             out = Path(tmp)
             with open(out / "log.txt", "w") as log:
-                launcher = GraphLauncher(resolve(args.scenario), out, stream=log, env={"ROS_DOMAIN_ID": str(domain)})
+                launcher = GraphLauncher(resolve(args.scenario), out, stream=log,
+                                         env={"ROS_DOMAIN_ID": str(domain)})
                 launcher.run(timeout_s=600)
             summary = json.loads((out / ".launch" / "sim_log.json").read_text())
         stop.set()
@@ -82,13 +84,15 @@ def main() -> int:
         ratios.append(summary["speed_ratio"])
         latencies += lat
         lat_ms = sorted(x * 1000 for x in lat)
-        print(f"run {run + 1}: {args.scenario} {summary['sim_time_s']:.1f} s sim in {summary['wall_time_s']:.1f} s "
+        print(f"run {run + 1}: {args.scenario} {summary['sim_time_s']:.1f} s sim in "
+              f"{summary['wall_time_s']:.1f} s "
               f"wall = {summary['speed_ratio']:.1f}x real time; {len(lat)} state->pod_cmd latencies: median "
               f"{statistics.median(lat_ms):.1f} ms, p90 {lat_ms[int(0.9 * len(lat_ms))]:.1f} ms, max "
               f"{lat_ms[-1]:.1f} ms; missed deadlines "
               f"{sum(v['missed_deadlines'] for v in summary['vessels'].values())}")
     lat_ms = sorted(x * 1000 for x in latencies)
-    print(f"LOCKSTEP SPEED: {statistics.median(ratios):.1f}x real time (median of {len(ratios)} runs; target >= 10x)")
+    print(f"LOCKSTEP SPEED: {statistics.median(ratios):.1f}x real time (median of {len(ratios)} runs; "
+          "target >= 10x)")
     print(f"STATE->POD_CMD LATENCY: median {statistics.median(lat_ms):.1f} ms over {len(lat_ms)} decisions "
           "(target <= 20 ms)")
     return 0

@@ -57,31 +57,31 @@ class Injector:
         """For each topic: a NaN, an infinite and an out-of-range message (plus a stale state)."""
         from usv_model.conversions import to_ros
 
-        def state(**f):  # noqa: ANN003, ANN202
+        def state(**f):
             base = {"id": "OV", "x_m": 0.0, "y_m": 0.0, "radius_m": 3.51, "n_rps": 10.0, "u_mps": 1.0}
             base.update(f)
             return to_ros("usv_msgs/OwnShipState", base)
 
-        def tracks(**f):  # noqa: ANN003, ANN202
+        def tracks(**f):
             base = {"id": "BAD", "x_m": 100.0, "y_m": 100.0, "speed_mps": 3.0, "radius_m": 3.5}
             base.update(f)
             return to_ros("usv_msgs/TargetTrackArray", {"tracks": [base]})
 
-        def enc(**f):  # noqa: ANN003, ANN202
+        def enc(**f):
             base = {"target_id": "BAD", "situation": 1, "role": 1, "dcpa_m": 10.0, "tcpa_s": 10.0,
                     "range_m": 100.0, "bearing_rad": 0.1}
             base.update(f)
             return to_ros("usv_msgs/EncounterArray", {"encounters": [base]})
 
-        def obst(**f):  # noqa: ANN003, ANN202
+        def obst(**f):
             base = {"id": "BAD", "type": 0, "center_x_m": 50.0, "center_y_m": 50.0, "radius_m": 10.0}
             base.update(f)
             return to_ros("usv_msgs/ObstacleArray", {"obstacles": [base]})
 
-        def goal(x, y):  # noqa: ANN001, ANN202
+        def goal(x, y):
             return to_ros("geometry_msgs/PointStamped", {"point": {"x": x, "y": y}})
 
-        def cmd(d, n):  # noqa: ANN001, ANN202
+        def cmd(d, n):
             return to_ros("usv_msgs/PodCommand", {"delta_cmd_rad": d, "n_cmd_rps": n})
 
         return {
@@ -127,7 +127,7 @@ def test_bad_messages_on_every_input_topic_are_dropped_and_the_run_succeeds(tmp_
     require_private_network()
     holder: dict = {}
 
-    def inject(launcher) -> None:  # noqa: ANN001
+    def inject(launcher) -> None:
         domain = int(launcher.env["ROS_DOMAIN_ID"])
         holder["injector"] = Injector(domain)
         holder["injector"].start()
@@ -157,7 +157,7 @@ def test_fcsmpc_sigkill_and_restart_resumes_control(tmp_path: Path) -> None:
     require_private_network()
     times: dict[str, float] = {}
 
-    def kill_and_restart(launcher) -> None:  # noqa: ANN001
+    def kill_and_restart(launcher) -> None:
         times["kill"] = wait_sim_time(launcher, 40.0)
         launcher.kill("usv/fcsmpc", signal.SIGKILL)
         # 0.25 s lockstep timeouts: 3 s of sim time without pod_cmd pass in under a second of wall time.
@@ -189,7 +189,7 @@ def test_killed_recorder_bag_reads_back_to_within_the_last_second(tmp_path: Path
 
     got: dict[str, float] = {}
 
-    def kill_recorder(launcher) -> None:  # noqa: ANN001
+    def kill_recorder(launcher) -> None:
         got["sim_t"] = wait_sim_time(launcher, 6.0, timeout_s=60.0)
         launcher.kill("recorder", signal.SIGKILL)
         got["wall"] = time.monotonic()
@@ -219,12 +219,13 @@ def test_killed_recorder_bag_reads_back_to_within_the_last_second(tmp_path: Path
 def test_fcsmpc_publishes_the_safe_command_on_a_stale_state(tmp_path: Path) -> None:
     require_private_network()
     import rclpy
+    from geometry_msgs.msg import PointStamped
     from rosgraph_msgs.msg import Clock
 
     from usv_model.conversions import CLOCK_QOS, COMMAND_QOS, DEFAULT_QOS, LATCHED_QOS, STATE_QOS, to_ros
     from usv_model.dynamics import initial_state
     from usv_model.msgfields import own_ship_state_fields, stamp_fields
-    from usv_msgs.msg import CasStatus, PodCommand
+    from usv_msgs.msg import CasStatus, OwnShipState, PodCommand
 
     domain = next_domain_id()
     env = dict(__import__("os").environ, ROS_DOMAIN_ID=str(domain), PYTHONUNBUFFERED="1")
@@ -237,9 +238,8 @@ def test_fcsmpc_publishes_the_safe_command_on_a_stale_state(tmp_path: Path) -> N
     got: dict[str, list] = {"cmd": [], "status": []}
     try:
         clock = node.create_publisher(Clock, "/clock", CLOCK_QOS)
-        state_pub = node.create_publisher(to_ros("usv_msgs/OwnShipState", {}).__class__, "/usv/state", STATE_QOS)
-        goal_pub = node.create_publisher(to_ros("geometry_msgs/PointStamped", {}).__class__, "/usv/goal",
-                                         LATCHED_QOS)
+        state_pub = node.create_publisher(OwnShipState, "/usv/state", STATE_QOS)
+        goal_pub = node.create_publisher(PointStamped, "/usv/goal", LATCHED_QOS)
         node.create_subscription(PodCommand, "/usv/pod_cmd", got["cmd"].append, COMMAND_QOS)
         node.create_subscription(CasStatus, "/usv/cas/status", got["status"].append, DEFAULT_QOS)
         goal_pub.publish(to_ros("geometry_msgs/PointStamped", {"point": {"x": 500.0, "y": 0.0}}))

@@ -28,14 +28,15 @@ NETNS_ENV = "USV_CAS_IN_NETNS"
 
 def register(subparsers: Any) -> None:
     """Add ``launch`` and ``replay`` to the ``usv-cas`` parser."""
-    p = subparsers.add_parser("launch", help="run a scenario through the ROS 2 node graph (one process per node)",
+    p = subparsers.add_parser("launch",
+                              help="run a scenario through the ROS 2 node graph (one process per node)",
                               description=__doc__.split("* ``usv-cas replay")[0].strip(),
                               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("target", metavar="SCENARIO_OR_GRAPH",
                    help="bundled scenario name, scenario file, or graph file (schema usv-graph/1)")
     p.add_argument("--out", required=True, type=Path, help="output directory (created)")
-    p.add_argument("--headless", action="store_true", help="no live viewer (the graph has none yet; report.png "
-                   "is written either way)")
+    p.add_argument("--headless", action="store_true",
+                   help="no live viewer (the graph has none yet; report.png is written either way)")
     p.add_argument("--real-time", action="store_true", help="wall-clock pace (real_time_factor 1.0) instead "
                    "of lockstep")
     p.add_argument("--timeout", type=float, default=None, help="give up after this many wall seconds")
@@ -46,7 +47,8 @@ def register(subparsers: Any) -> None:
     p.add_argument("--no-report", action="store_true", help="skip report.png")
     p.set_defaults(func=launch_command)
 
-    r = subparsers.add_parser("replay", help="re-run colregs + fcsmpc on a recorded bag and compare decisions")
+    r = subparsers.add_parser("replay",
+                              help="re-run colregs + fcsmpc on a recorded bag and compare decisions")
     r.add_argument("bag", type=Path, metavar="BAG", help="bag directory or .mcap file")
     r.add_argument("--scenario", default=None, help="scenario whose CAS parameters to use (default: the bag "
                    "directory's name when it is a bundled scenario, else the paper defaults)")

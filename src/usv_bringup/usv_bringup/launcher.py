@@ -116,7 +116,8 @@ class GraphLauncher:
         (self.work / "params").mkdir(parents=True, exist_ok=True)
         if self.bag_dir.exists():
             raise LaunchError(f"{self.bag_dir} exists: use a fresh output directory")
-        others = [f"{n.namespace.rstrip('/')}/{n.name}" for n in self.graph.nodes if n.executable != "sim_node"]
+        others = [f"{n.namespace.rstrip('/')}/{n.name}" for n in self.graph.nodes
+                  if n.executable != "sim_node"]
         for spec in self.graph.nodes:
             params = dict(spec.params)
             if spec.executable == "sim_node":
@@ -210,13 +211,15 @@ class GraphLauncher:
         sim = self.sim_label()
         for label, node in self.nodes.items():
             proc = node.process
-            if proc is None or node.expected_exit:
+            if proc is None:
                 continue
             code = proc.poll()
             if code is None:
                 continue
-            if label == sim and code == 0:
-                return "done"
+            if label == sim and (code == 0 or node.expected_exit):
+                return "done"  # the scenario ended, or the sim was stopped on purpose (stop(), kill())
+            if node.expected_exit:
+                continue
             tail = "\n".join(f"    {line}" for line in node.lines[-15:])
             raise LaunchError(f"node {label} died (exit status {code}); its last lines:\n{tail}")
         return None

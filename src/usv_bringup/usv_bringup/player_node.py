@@ -115,7 +115,7 @@ class PlayerNode(Node):
             self.finished.set_result(self.index)
 
 
-def _time_msg(t_ns: int):  # noqa: ANN202 - builtin_interfaces/Time
+def _time_msg(t_ns: int):
     from builtin_interfaces.msg import Time
 
     fields = stamp_fields(t_ns * 1e-9)

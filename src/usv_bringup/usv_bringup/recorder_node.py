@@ -70,7 +70,8 @@ class RecorderNode(Node):
         for topic, msgtype, qos in topics_of(list(self.config.namespaces)):
             self.writer.add_topic(topic, msgtype, qos)
             self.counts[topic] = 0
-            self.create_subscription(message_class(msgtype), topic, self._writer_for(topic), _QOS[qos], raw=True)
+            self.create_subscription(message_class(msgtype), topic, self._writer_for(topic), _QOS[qos],
+                                     raw=True)
         self._flush = steady_timer(self, self.config.flush_period_s, self.writer.flush)
         self.get_logger().info(f"recording {len(self.counts)} topics into {self.config.bag_path}")
 
@@ -85,8 +86,8 @@ class RecorderNode(Node):
         """Finish the bag (summary, metadata.yaml)."""
         self.writer.close()
         total = sum(self.counts.values())
-        print(f"[INFO] bag closed: {total} messages, "
-                               f"{sum(1 for c in self.counts.values() if c)} of {len(self.counts)} topics", flush=True)
+        used = sum(1 for c in self.counts.values() if c)
+        print(f"[INFO] bag closed: {total} messages, {used} of {len(self.counts)} topics", flush=True)
 
 
 def main(args: list[str] | None = None) -> int:

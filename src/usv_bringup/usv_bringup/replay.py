@@ -143,7 +143,8 @@ class ReplayResult:
             m = self.mismatches()[ns]
             d_delta = max((abs(r.recorded_cmd[0] - r.replayed_cmd[0]) for r in items if r.recorded_cmd),
                           default=0.0)
-            d_n = max((abs(r.recorded_cmd[1] - r.replayed_cmd[1]) for r in items if r.recorded_cmd), default=0.0)
+            d_n = max((abs(r.recorded_cmd[1] - r.replayed_cmd[1]) for r in items if r.recorded_cmd),
+                      default=0.0)
             lines.append(f"  {ns}: {m['instants']} control instants, {m['commands']} pod_cmd differ "
                          f"(max |d delta| {math.degrees(d_delta):.4f} deg, max |d n| {d_n * 60:.2f} r/min), "
                          f"{m['encounters']} encounter sets differ")
@@ -154,8 +155,8 @@ class ReplayResult:
                 shown += 1
                 rec = "none" if r.recorded_cmd is None else \
                     f"delta {math.degrees(r.recorded_cmd[0]):+.2f} deg n {r.recorded_cmd[1] * 60:.0f} r/min"
-                lines.append(f"    t = {r.t:7.1f} s: recorded {rec}; replayed delta "
-                             f"{math.degrees(r.replayed_cmd[0]):+.2f} deg n {r.replayed_cmd[1] * 60:.0f} r/min"
+                rep = f"delta {math.degrees(r.replayed_cmd[0]):+.2f} deg n {r.replayed_cmd[1] * 60:.0f} r/min"
+                lines.append(f"    t = {r.t:7.1f} s: recorded {rec}; replayed {rep}"
                              + ("" if r.encounters_match else
                                 f"; encounters {r.recorded_encounters} -> {r.replayed_encounters}"))
         lines.append("IDENTICAL" if self.identical else "DIFFERENT")
@@ -194,8 +195,7 @@ def replay_bag(bag: str | Path, scenario: str | None = None, cas_overrides: dict
     types = topic_types(_bag_dir(bag))
     namespaces = sorted(t[: -len("/pod_cmd")] for t in types if t.endswith("/pod_cmd"))
     result = ReplayResult(bag, scenario)
-    wanted = [f"{ns}/{s}" for ns in namespaces for s in ("state", "targets", "encounters", "obstacles", "goal",
-                                                           "pod_cmd")]
+    wanted = [f"{ns}/{s}" for ns in namespaces for s in REPLAY_SUFFIXES]
     per_topic: dict[str, list[Any]] = defaultdict(list)
     bag_times: dict[str, list[int]] = defaultdict(list)
     for topic, _type, t_ns, msg in read_messages(_bag_dir(bag), wanted):
@@ -239,8 +239,10 @@ def replay_bag(bag: str | Path, scenario: str | None = None, cas_overrides: dict
             recorded_enc = encounters_from_array(encounters[key]) if key in encounters else []
             decision = controller.step(state, t, tgt, obstacles, goal=goal,
                                        encounters=recorded_enc if key in encounters else [])
-            items.append(InstantResult(t, commands.get(key), (float(decision.delta_cmd), float(decision.n_cmd)),
-                                       [_enc_key(e) for e in recorded_enc], [_enc_key(e) for e in replayed_enc]))
+            replayed_cmd = (float(decision.delta_cmd), float(decision.n_cmd))
+            recorded_keys = [_enc_key(e) for e in recorded_enc]
+            replayed_keys = [_enc_key(e) for e in replayed_enc]
+            items.append(InstantResult(t, commands.get(key), replayed_cmd, recorded_keys, replayed_keys))
         result.instants[ns] = items
     return result
 
@@ -266,7 +268,8 @@ def trim_bag(source: str | Path, target: str | Path, suffixes: tuple[str, ...] =
     """
     source, target = Path(source), Path(target)
     types = topic_types(_bag_dir(source))
-    keep = {t: m for t, m in types.items() if t == CLOCK_TOPIC[0] or any(t.endswith("/" + s) for s in suffixes)}
+    keep = {t: m for t, m in types.items()
+            if t == CLOCK_TOPIC[0] or any(t.endswith("/" + s) for s in suffixes)}
     from rosbags.rosbag2 import Reader
 
     with Reader(_bag_dir(source)) as reader, BagWriter(target) as writer:

@@ -101,7 +101,8 @@ def run_log_from_graph(scenario: Any, sim_log: Path, bag: Path | None) -> Any:
     vessels = {}
     for spec in scenario.all_vessels:
         vessels[spec.id] = VesselLog(spec.id, spec.has_pod, spec.radius_m, spec.behavior,
-                                     np.asarray(data[f"states/{spec.id}"]), np.asarray(data[f"course/{spec.id}"]),
+                                     np.asarray(data[f"states/{spec.id}"]),
+                                     np.asarray(data[f"course/{spec.id}"]),
                                      np.asarray(data[f"speed/{spec.id}"]))
     namespaces = {s.id: s.namespace for s in scenario.all_vessels if s.has_pod}
     decisions: dict[str, list] = {vid: [] for vid in namespaces}
@@ -119,8 +120,8 @@ def run_log_from_graph(scenario: Any, sim_log: Path, bag: Path | None) -> Any:
     from usv_sim.world import World
 
     agents = make_agents(scenario, World.from_scenario(scenario))  # their configurations, for the evaluator
-    return RunLog(scenario, t, vessels, decisions, [], bool(summary["reached_goal"]), summary["time_to_goal_s"],
-                  goal_by, float(summary.get("wall_time_s") or 0.0), agents)
+    return RunLog(scenario, t, vessels, decisions, [], bool(summary["reached_goal"]),
+                  summary["time_to_goal_s"], goal_by, float(summary.get("wall_time_s") or 0.0), agents)
 
 
 def write_outputs(scenario: Any, sim_log: Path, out_dir: Path, report: bool = True) -> dict[str, Any]:
@@ -152,7 +153,8 @@ def encounter_verdicts(metrics: dict[str, Any]) -> list[tuple[Any, ...]]:
     out = []
     for enc in metrics.get("encounters", []):
         who = next((enc[k] for k in ("target_id", "vessel", "id") if k in enc), "?")
-        verdict = {k: v for k, v in enc.items() if k in ("situation", "role", "verdict", "passed", "compliant")}
+        verdict = {k: v for k, v in enc.items()
+                   if k in ("situation", "role", "verdict", "passed", "compliant")}
         out.append((who, tuple(sorted(verdict.items()))))
     return sorted(out)
 

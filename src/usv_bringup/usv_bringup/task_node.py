@@ -25,8 +25,8 @@ from usv_msgs.msg import OwnShipState
 PARAMS = (
     ParamSpec("scenario", "", "Scenario whose vessel goal is the (last) waypoint when 'waypoints' is empty."),
     ParamSpec("vessel_id", "", "Id of the vessel in the scenario."),
-    ParamSpec("waypoints", [0.0], "Flat list [east1, north1, east2, north2, ...] [m] in frame map; [] or [0.0] "
-              "= the scenario goal."),
+    ParamSpec("waypoints", [0.0], "Flat list [east1, north1, east2, north2, ...] [m] in frame map; "
+              "[0.0] = the scenario goal."),
     ParamSpec("arrival_radius_m", 20.0, "Distance at which a waypoint counts as reached [m].", 0.1, 1e5),
     ParamSpec("check_period_s", 0.1, "Wall time between arrival checks [s].", 0.001, 10.0),
     ParamSpec("republish_period_s", 1.0, "Wall time between re-publications of the current goal (latched "

@@ -153,7 +153,8 @@ class FcsMpcNode(Node):
             return
         stamp_ns = stamp_nanoseconds(msg.header.stamp)
         if stamp_ns <= self.done_ns:
-            self.gates["state"].reject(f"state stamp {stamp_ns * 1e-9:.3f} s is not newer than the last answered")
+            self.gates["state"].reject(f"state stamp {stamp_ns * 1e-9:.3f} s is not newer than the last "
+                                       "answered")
             return
         self.state = msg
         self.state_ns = stamp_ns
@@ -205,8 +206,8 @@ class FcsMpcNode(Node):
         age = now_s - self.state_ns * 1e-9
         if age > self.config.stale_intervals * self.interval_s:
             self._publish_safe(now_s, self.state_ns * 1e-9,
-                               f"own-ship state is {age:.1f} s old (> {self.config.stale_intervals:g} control "
-                               "intervals)")
+                               f"own-ship state is {age:.1f} s old "
+                               f"(> {self.config.stale_intervals:g} control intervals)")
 
     def _decide(self) -> None:
         state_msg = self.state
@@ -230,7 +231,8 @@ class FcsMpcNode(Node):
         except ValueError as exc:  # InputError: inputs the gates let through but the controller refuses
             self._publish_safe(now_s, t, f"controller refused the inputs: {exc}")
             return
-        self.cmd_pub.publish(to_ros(PodCommand, pod_command_fields(now_s, t, decision.delta_cmd, decision.n_cmd)))
+        cmd = pod_command_fields(now_s, t, decision.delta_cmd, decision.n_cmd)
+        self.cmd_pub.publish(to_ros(PodCommand, cmd))
         self.status_pub.publish(to_ros(CasStatus, cas_status_fields(decision, now_s, t)))
         self.path_pub.publish(to_ros(Path, path_fields(decision.predicted_path, t, self.path_step_s)))
         self.decisions += 1
@@ -263,7 +265,7 @@ def main(args: list[str] | None = None) -> int:
         pass
     finally:
         if node is not None:
-            # The context is shut down by now (Ctrl-C), so no rosout: plain stdout, which the launcher prefixes.
+            # The context is shut down by now (Ctrl-C): no rosout, plain stdout (the launcher prefixes it).
             print(f"[INFO] {node.summary()}", flush=True)
             node.destroy_node()
         rclpy.try_shutdown()

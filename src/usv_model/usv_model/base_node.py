@@ -29,7 +29,8 @@ from rclpy.timer import Timer
 INPUT_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE)
 #: Subscriptions of the latched topics (goal, obstacles): transient local like their publishers, with a
 #: queue of 10 for the same reason (a bad late message must not displace the latched good one).
-LATCHED_INPUT_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
+LATCHED_INPUT_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST,
+                               reliability=ReliabilityPolicy.RELIABLE,
                                durability=DurabilityPolicy.TRANSIENT_LOCAL)
 #: Throttle of the "dropped a bad message" warnings [s of wall time].
 BAD_INPUT_LOG_THROTTLE_S = 5.0

@@ -154,7 +154,7 @@ def main(args: list[str] | None = None) -> int:
         pass
     finally:
         if node is not None:
-            # The context is shut down by now (Ctrl-C), so no rosout: plain stdout, which the launcher prefixes.
+            # The context is shut down by now (Ctrl-C): no rosout, plain stdout (the launcher prefixes it).
             print(f"[INFO] {node.summary()}", flush=True)
             node.destroy_node()
         rclpy.try_shutdown()
