@@ -98,6 +98,9 @@ def launch_command(args: argparse.Namespace) -> int:
     if args.domain_id is not None:
         env["ROS_DOMAIN_ID"] = str(args.domain_id)
     out = Path(args.out)
+    if not args.headless:
+        print("[launch] no live viewer in the graph yet: watch the topics with rviz2 or Foxglove "
+              "(odom, cas/predicted_path), or pass --headless to silence this", flush=True)
     launcher = GraphLauncher(graph, out, env=env)
     t0 = time.monotonic()
     status = 0
