@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import itertools
 import json
-import os
 import re
 import time
 from dataclasses import dataclass, field
@@ -21,8 +20,10 @@ import pytest
 
 from helpers import in_private_network
 
-#: Domain ids of the graph tests (conftest's ros_env counts from 100; these stay clear of it).
-_DOMAIN_IDS = itertools.count(170 + int(os.environ.get("ROS_DOMAIN_ID", "42")) % 20)
+#: Domain ids of the graph tests: 50-99, clear of conftest's ros_env (100 up) and of run_tests.sh's 42, and
+#: below 102, whose DDS ports (7400 + 250 id + ...) stay out of Linux's ephemeral range (32768 up), where a
+#: port already taken by another socket of the test session would break discovery on that domain.
+_DOMAIN_IDS = (50 + k % 50 for k in itertools.count())
 
 
 def require_private_network() -> None:

@@ -36,6 +36,8 @@ PARAMS = (
     ParamSpec("topics", ["*"], "Topics to play; ['*'] = every topic of the bag.", string_array=True),
     ParamSpec("start_paused_s", 0.5, "Wall time to let subscribers match before the first message [s].",
               0.0, 60.0),
+    ParamSpec("linger_s", 1.0, "Wall time to stay up after the last message, so that reliable deliveries "
+              "complete before the publishers go [s].", 0.0, 60.0),
 )
 
 
@@ -47,6 +49,7 @@ class PlayerConfig:
     rate: float
     topics: tuple[str, ...]
     start_paused_s: float
+    linger_s: float
 
 
 def load_bag(path: Path, topics: tuple[str, ...]) -> tuple[dict[str, str], list[tuple[int, str, bytes]]]:
@@ -87,6 +90,7 @@ class PlayerNode(Node):
         self.last_clock_ns = -1
         self.finished: Future = Future()
         self.t0_wall: float | None = None
+        self.end_wall: float | None = None
         self.t0_bag = self.messages[0][0] if self.messages else 0
         self.start_wall = time.monotonic()
         self._timer = steady_timer(self, 0.001, self._on_timer)
@@ -111,8 +115,11 @@ class PlayerNode(Node):
             self.index += 1
             budget -= 1
         if self.index >= len(self.messages) and not self.finished.done():
-            self.get_logger().info(f"played {self.index} messages")
-            self.finished.set_result(self.index)
+            if self.end_wall is None:
+                self.end_wall = now
+                self.get_logger().info(f"played {self.index} messages")
+            if now - self.end_wall >= self.config.linger_s:
+                self.finished.set_result(self.index)
 
 
 def _time_msg(t_ns: int):
