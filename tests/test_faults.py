@@ -198,6 +198,7 @@ def test_killed_recorder_bag_reads_back_to_within_the_last_second(tmp_path: Path
     run = run_graph("coop-head-on", tmp_path, real_time=True, outputs=False, during=kill_recorder,
                     params={"sim": {"progress_period_s": 1.0}})
     assert run.error is None, run.error
+    assert 0.8 <= run.summary["speed_ratio"] <= 1.1  # --real-time: wall-clock pace
     mcap = tmp_path / ".launch" / "run" / "run.mcap"
     assert not (mcap.parent / "metadata.yaml").exists()  # killed: no summary, no metadata
     channels, messages = read_mcap_stream(mcap)
