@@ -182,9 +182,8 @@ def _enc_key(e: Any) -> tuple[str, int, int, bool]:
 def replay_bag(bag: str | Path, scenario: str | None = None, cas_overrides: dict[str, Any] | None = None
                ) -> ReplayResult:
     """Re-run colregs and fcsmpc on every control instant of ``bag``; see the module docstring."""
-    from usv_colregs.colregs_node import own_vessel_state  # pure helpers of the nodes' modules
     from usv_colregs.encounter import EncounterTracker
-    from usv_colregs.msgfields import encounters_from_array
+    from usv_colregs.msgfields import encounters_from_array, own_vessel_state
     from usv_fcsmpc.controller import FcsMpc
     from usv_fcsmpc.msgfields import obstacles_from_array
     from usv_model.msgfields import state_from_own_ship

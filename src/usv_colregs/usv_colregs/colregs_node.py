@@ -26,19 +26,17 @@ from usv_model.base_node import (
     steady_timer,
 )
 from usv_model.conversions import RELIABLE_QOS, to_ros
-from usv_model.frames import course_over_ground
 from usv_model.msgfields import (
     own_ship_state_problems,
     stamp_nanoseconds,
     stamp_seconds,
-    state_from_own_ship,
 )
 from usv_msgs.msg import EncounterArray, OwnShipState, TargetTrackArray
 from usv_perception.msgfields import track_array_problems, vessel_states_from_array
 
 from .config import ColregsConfig
 from .encounter import EncounterTracker
-from .msgfields import encounter_array_fields
+from .msgfields import encounter_array_fields, own_vessel_state
 from .types import VesselState
 
 PARAMS = (
@@ -69,13 +67,6 @@ def colregs_config_for(scenario: str, vessel_id: str) -> Any:
     loaded = load_scenario(scenario)
     spec = next(v for v in loaded.all_vessels if v.id == vessel_id)
     return build_cas_config(spec.cas, f"{loaded.source}: {spec.id}.cas", spec.model).colregs
-
-
-def own_vessel_state(msg: OwnShipState) -> VesselState:
-    """Own position, course and speed over ground (eq. 3) of an OwnShipState (NED)."""
-    s, _t = state_from_own_ship(msg)
-    course, speed = course_over_ground(float(s[2]), float(s[3]), float(s[4]))
-    return VesselState(float(s[0]), float(s[1]), course, speed, float(msg.radius_m), str(msg.id))
 
 
 class ColregsNode(Node):

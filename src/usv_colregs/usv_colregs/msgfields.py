@@ -10,9 +10,10 @@ import math
 from collections.abc import Iterable
 from typing import Any
 
-from usv_model.msgfields import header_fields
+from usv_model.frames import course_over_ground
+from usv_model.msgfields import header_fields, state_from_own_ship
 
-from .types import Encounter, Role, Situation
+from .types import Encounter, Role, Situation, VesselState
 
 
 def encounter_fields(enc: Encounter) -> dict[str, Any]:
@@ -60,3 +61,10 @@ def encounter_array_problems(msg: Any) -> list[str]:
         if math.isfinite(e.range_m) and e.range_m < 0.0:
             problems.append(f"encounter {e.target_id!r}: negative range {e.range_m}")
     return problems
+
+
+def own_vessel_state(msg: Any) -> VesselState:
+    """Own position, course and speed over ground (eq. 3) of a ``usv_msgs/OwnShipState`` (NED)."""
+    s, _t = state_from_own_ship(msg)
+    course, speed = course_over_ground(float(s[2]), float(s[3]), float(s[4]))
+    return VesselState(float(s[0]), float(s[1]), course, speed, float(msg.radius_m), str(msg.id))
