@@ -15,9 +15,9 @@ own_ship:
   speed_mps: 0.0
   goal: {east: 1050.0, north: 1050.0, radius_m: 20.0}
 vessels:
-  - {id: DO1, position: {east: 335.7, north: -191.1}, course_deg: 323.7, speed_mps: 11.0, radius_m: 3.51}
-  - {id: DO2, position: {east: -376.7, north: 973.7}, course_deg: 143.6, speed_mps: 11.0, radius_m: 3.51}
-  - {id: DO3, position: {east: 1528.5, north: 1324.1}, course_deg: 230.8, speed_mps: 10.0, radius_m: 3.51}
+  - {id: DO1, position: {east: 307.4, north: -101.0}, course_deg: 304.8, speed_mps: 11.0, radius_m: 3.51}
+  - {id: DO2, position: {east: -514.9, north: 747.2}, course_deg: 135.6, speed_mps: 11.0, radius_m: 3.51}
+  - {id: DO3, position: {east: 1618.4, north: 721.6}, course_deg: 253.6, speed_mps: 10.0, radius_m: 3.51}
 static_obstacles:
   - {type: random_circles, count: 30, radius_m: [10.0, 60.0], east: [0.0, 1100.0], north: [0.0, 1100.0],
      seed: 20, clear_of: [[50.0, 50.0], [1050.0, 1050.0]], clear_radius_m: 80.0}
