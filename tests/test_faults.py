@@ -217,7 +217,8 @@ def test_killed_recorder_bag_reads_back_to_within_the_last_second(tmp_path: Path
     assert summary is not None and summary.statistics.message_count == len(messages)
 
 
-def test_fcsmpc_publishes_the_safe_command_on_a_stale_state(tmp_path: Path) -> None:
+def test_fcsmpc_decides_once_per_interval_and_safe_stops_on_a_stale_state(tmp_path: Path) -> None:
+    """A 10 Hz state stream (a boat's bridge) gets 1 Hz decisions; then no state: the safe command."""
     require_private_network()
     import rclpy
     from geometry_msgs.msg import PointStamped
@@ -259,13 +260,16 @@ def test_fcsmpc_publishes_the_safe_command_on_a_stale_state(tmp_path: Path) -> N
             spin_for(0.1)
         spin_for(1.0)
         state = initial_state(x=0.0, y=0.0, psi=math.pi / 2, u=5.0, n=40.0)
-        clock.publish(Clock(clock=to_ros("builtin_interfaces/Time", stamp_fields(1.0))))
-        spin_for(0.2)
-        state_pub.publish(to_ros("usv_msgs/OwnShipState", own_ship_state_fields(state, 1.0, "OV", 3.51)))
-        spin_for(1.5)
+        for k in range(10, 41):  # t = 1.0 ... 4.0 s at 10 Hz
+            t = k / 10.0
+            clock.publish(Clock(clock=to_ros("builtin_interfaces/Time", stamp_fields(t))))
+            state_pub.publish(to_ros("usv_msgs/OwnShipState", own_ship_state_fields(state, t, "OV", 3.51)))
+            spin_for(0.1)
+        spin_for(1.0)
         normal = [c for c in got["cmd"] if not c.safe_stop]
-        assert normal, "no decision for a fresh state"
-        for k in range(2, 7):  # sim time runs on, no new state: older than two control intervals
+        answered = [c.state_stamp.sec + c.state_stamp.nanosec * 1e-9 for c in normal]
+        assert answered == pytest.approx([1.0, 2.0, 3.0, 4.0]), answered
+        for k in range(5, 9):  # sim time runs on, no new state: older than two control intervals
             clock.publish(Clock(clock=to_ros("builtin_interfaces/Time", stamp_fields(float(k)))))
             spin_for(0.3)
         safe = [c for c in got["cmd"] if c.safe_stop]

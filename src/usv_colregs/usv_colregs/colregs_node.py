@@ -23,6 +23,7 @@ from usv_model.base_node import (
     ParamSpec,
     declare_parameters,
     gate_summary,
+    is_new_control_instant,
     steady_timer,
 )
 from usv_model.conversions import RELIABLE_QOS, to_ros
@@ -43,6 +44,8 @@ PARAMS = (
     ParamSpec("scenario", "", "Scenario whose vessel's CAS settings apply; '' = the COLREGs defaults."),
     ParamSpec("vessel_id", "", "Id of the vessel in the scenario."),
     ParamSpec("sync_wait_s", 0.1, "Wall time to wait for the targets of a state's instant [s].", 0.0, 10.0),
+    ParamSpec("control_interval_s", 1.0, "Control interval: one assessment per interval (the scenario "
+              "vessel's CAS setting when a scenario is given) [s].", 0.01, 3600.0),
     ParamSpec("max_state_age_s", 2.0, "A state older than this (ROS time) is dropped [s].", 0.0, 3600.0),
 )
 
@@ -54,19 +57,24 @@ class ColregsNodeConfig:
     scenario: str
     vessel_id: str
     sync_wait_s: float
+    control_interval_s: float
     max_state_age_s: float
 
 
-def colregs_config_for(scenario: str, vessel_id: str) -> Any:
-    """The COLREGs configuration of a scenario vessel (its ``cas:`` block), else the defaults."""
+def colregs_config_for(scenario: str, vessel_id: str, interval_s: float = 1.0) -> tuple[Any, float]:
+    """
+    The COLREGs configuration and control interval [s] of a scenario vessel (its ``cas:`` block), else
+    the defaults and ``interval_s``.
+    """
     if not (scenario and vessel_id):
-        return ColregsConfig()
+        return ColregsConfig(), interval_s
     from usv_sim.scenario import load_scenario
     from usv_sim.vessels import build_cas_config
 
     loaded = load_scenario(scenario)
     spec = next(v for v in loaded.all_vessels if v.id == vessel_id)
-    return build_cas_config(spec.cas, f"{loaded.source}: {spec.id}.cas", spec.model).colregs
+    cas = build_cas_config(spec.cas, f"{loaded.source}: {spec.id}.cas", spec.model)
+    return cas.colregs, float(cas.mpc.control_interval_s)
 
 
 class ColregsNode(Node):
@@ -75,7 +83,9 @@ class ColregsNode(Node):
     def __init__(self) -> None:
         super().__init__("colregs")
         self.config = ColregsNodeConfig(**declare_parameters(self, PARAMS))
-        self.assessor = EncounterTracker(colregs_config_for(self.config.scenario, self.config.vessel_id))
+        colregs_config, self.interval_s = colregs_config_for(self.config.scenario, self.config.vessel_id,
+                                                             self.config.control_interval_s)
+        self.assessor = EncounterTracker(colregs_config)
         self.state: OwnShipState | None = None
         self.state_ns = -1
         self.state_wall = 0.0
@@ -97,6 +107,8 @@ class ColregsNode(Node):
         if self.config.max_state_age_s and age > self.config.max_state_age_s:
             self.state_gate.reject(f"state is {age:.1f} s old")
             return
+        if self._due():
+            return  # an instant is pending: keep the state that opened it (the others answer it too)
         self.state = msg
         self.state_ns = stamp_nanoseconds(msg.header.stamp)
         self.state_wall = time.monotonic()
@@ -110,7 +122,7 @@ class ColregsNode(Node):
         self._work.reset()
 
     def _due(self) -> bool:
-        return self.state is not None and self.state_ns > self.done_ns
+        return self.state is not None and is_new_control_instant(self.state_ns, self.done_ns, self.interval_s)
 
     def _on_work(self) -> None:
         self._work.cancel()

@@ -33,6 +33,7 @@ from usv_model.base_node import (
     ParamSpec,
     declare_parameters,
     gate_summary,
+    is_new_control_instant,
     steady_timer,
 )
 from usv_model.conversions import COMMAND_QOS, DEFAULT_QOS, RELIABLE_QOS, to_ros
@@ -156,6 +157,8 @@ class FcsMpcNode(Node):
             self.gates["state"].reject(f"state stamp {stamp_ns * 1e-9:.3f} s is not newer than the last "
                                        "answered")
             return
+        if self._pending():
+            return  # an instant is pending: keep the state that opened it (the others answer it too)
         self.state = msg
         self.state_ns = stamp_ns
         self.state_wall = time.monotonic()
@@ -187,7 +190,7 @@ class FcsMpcNode(Node):
 
     # ------------------------------------------------------------------ timers: the work
     def _pending(self) -> bool:
-        return self.state is not None and self.state_ns > self.done_ns
+        return self.state is not None and is_new_control_instant(self.state_ns, self.done_ns, self.interval_s)
 
     def _on_work(self) -> None:
         self._work.cancel()

@@ -91,6 +91,17 @@ def steady_timer(node: Node, period_s: float, callback: Callable[[], None], auto
     return timer
 
 
+#: A state is a new control instant when this fraction of the control interval has passed since the last
+#: one answered: the simulator publishes state once per instant, a boat's bridge may publish faster and with
+#: jitter, and the decision layers still work once per control interval.
+CONTROL_INSTANT_FRACTION = 0.95
+
+
+def is_new_control_instant(stamp_ns: int, done_ns: int, interval_s: float) -> bool:
+    """Whether a state stamped ``stamp_ns`` opens a control instant after the one answered at ``done_ns``."""
+    return done_ns < 0 or stamp_ns - done_ns >= CONTROL_INSTANT_FRACTION * interval_s * 1e9
+
+
 def finite(values: Sequence[float]) -> bool:
     """Whether every value is a finite number."""
     return all(math.isfinite(v) for v in values)

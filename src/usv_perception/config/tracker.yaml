@@ -4,4 +4,5 @@
     detection_range_m: 500.0     # Table 2
     max_age_s: 30.0
     sync_wait_s: 0.05
+    control_interval_s: 1.0      # targets once per interval (the scenario CAS setting wins)
     max_state_age_s: 2.0

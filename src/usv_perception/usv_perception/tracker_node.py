@@ -26,6 +26,7 @@ from usv_model.base_node import (
     ParamSpec,
     declare_parameters,
     gate_summary,
+    is_new_control_instant,
     steady_timer,
 )
 from usv_model.conversions import RELIABLE_QOS, to_ros
@@ -43,6 +44,8 @@ PARAMS = (
     ParamSpec("max_age_s", 30.0, "Tracks whose newest report is older are dropped [s].", 0.1, 3600.0),
     ParamSpec("sync_wait_s", 0.05, "Wall time to wait for the report batch of a control instant [s].",
               0.0, 10.0),
+    ParamSpec("control_interval_s", 1.0, "Control interval: targets are published once per interval (the "
+              "scenario vessel's CAS setting when a scenario is given) [s].", 0.01, 3600.0),
     ParamSpec("max_state_age_s", 2.0, "A state older than this (ROS time) is ignored [s].", 0.0, 3600.0),
 )
 
@@ -56,19 +59,24 @@ class TrackerNodeConfig:
     detection_range_m: float
     max_age_s: float
     sync_wait_s: float
+    control_interval_s: float
     max_state_age_s: float
 
 
-def tracker_config_for(config: TrackerNodeConfig) -> TrackerConfig:
-    """The tracker core's configuration: the scenario vessel's CAS settings when given, else parameters."""
+def tracker_config_for(config: TrackerNodeConfig) -> tuple[TrackerConfig, float]:
+    """
+    The tracker core's configuration and the control interval [s]: the scenario vessel's CAS settings
+    when a scenario is given, else the parameters.
+    """
     if config.scenario and config.vessel_id:
         from usv_sim.scenario import load_scenario
         from usv_sim.vessels import build_cas_config
 
         scenario = load_scenario(config.scenario)
         spec = next(v for v in scenario.all_vessels if v.id == config.vessel_id)
-        return build_cas_config(spec.cas, f"{scenario.source}: {spec.id}.cas", spec.model).tracker
-    return TrackerConfig(config.detection_range_m, config.max_age_s)
+        cas = build_cas_config(spec.cas, f"{scenario.source}: {spec.id}.cas", spec.model)
+        return cas.tracker, float(cas.mpc.control_interval_s)
+    return TrackerConfig(config.detection_range_m, config.max_age_s), config.control_interval_s
 
 
 class TrackerNode(Node):
@@ -77,7 +85,8 @@ class TrackerNode(Node):
     def __init__(self) -> None:
         super().__init__("tracker")
         self.config = TrackerNodeConfig(**declare_parameters(self, PARAMS))
-        self.tracker = Tracker(tracker_config_for(self.config))
+        tracker_config, self.interval_s = tracker_config_for(self.config)
+        self.tracker = Tracker(tracker_config)
         self.pending_reports: list = []
         self.newest_batch_ns = -1
         self.state: OwnShipState | None = None
@@ -99,7 +108,7 @@ class TrackerNode(Node):
                 good.append(track)
         self.pending_reports.extend(good)
         self.newest_batch_ns = max(self.newest_batch_ns, stamp_nanoseconds(msg.header.stamp))
-        if self.state is not None and self.state_ns > self.done_ns:
+        if self._due():
             self._work.reset()
 
     def on_state(self, msg: OwnShipState) -> None:
@@ -109,19 +118,24 @@ class TrackerNode(Node):
         if self.config.max_state_age_s and age > self.config.max_state_age_s:
             self.state_gate.reject(f"state is {age:.1f} s old")
             return
+        if self._due():
+            return  # an instant is pending: keep the state that opened it (the others answer it too)
         self.state = msg
         self.state_ns = stamp_nanoseconds(msg.header.stamp)
         self.state_wall = time.monotonic()
         self._work.reset()
 
+    def _due(self) -> bool:
+        return self.state is not None and is_new_control_instant(self.state_ns, self.done_ns, self.interval_s)
+
     def _on_watch(self) -> None:
-        if self.state is not None and self.state_ns > self.done_ns and \
+        if self._due() and \
                 time.monotonic() - self.state_wall >= self.config.sync_wait_s:
             self._publish()
 
     def _on_work(self) -> None:
         self._work.cancel()
-        if self.state is not None and self.state_ns > self.done_ns and self.newest_batch_ns >= self.state_ns:
+        if self._due() and self.newest_batch_ns >= self.state_ns:
             self._publish()
 
     def _publish(self) -> None:
