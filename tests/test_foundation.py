@@ -122,3 +122,14 @@ def test_own_ship_state_fields_round_trip() -> None:
     back, t = state_from_own_ship(msg)
     assert t == 12.25
     np.testing.assert_allclose(back, state, atol=1e-12)
+
+
+def test_bag_builder_fills_fixed_size_arrays_and_refuses_wrong_lengths() -> None:
+    from usv_bringup.bags import build
+
+    odom = build("nav_msgs/msg/Odometry", {"child_frame_id": "base_link"})
+    assert odom.pose.covariance.shape == (36,) and not odom.pose.covariance.any()
+    with pytest.raises(ValueError, match="36 elements"):
+        build("nav_msgs/msg/Odometry", {"pose": {"covariance": [1.0, 2.0]}})
+    with pytest.raises(KeyError, match="no field"):
+        build("usv_msgs/msg/PodCommand", {"rudder": 1.0})

@@ -98,12 +98,18 @@ def _value(store: Typestore, kind: int, detail: Any, value: Any) -> Any:
         return int(value) if value is not None else 0
     if kind == Nodetype.NAME:
         return build(detail, value if isinstance(value, dict) else {})
-    # arrays and sequences: detail = ((elemkind, elemdetail), length)
-    (ekind, edetail), _length = detail
-    items = [] if value is None else value
+    # arrays and sequences: detail = ((elemkind, elemdetail), length); a fixed-size array (ARRAY)
+    # left out gets `length` zero elements, a sequence none
+    (ekind, edetail), length = detail
+    if value is None:
+        value = [None] * length if kind == Nodetype.ARRAY else []
+    if kind == Nodetype.ARRAY and len(value) != length:
+        raise ValueError(f"fixed-size array needs {length} elements, got {len(value)}")
     if ekind == Nodetype.BASE and edetail[0] in _PRIMITIVE_DTYPES:
-        return np.asarray(items, dtype=_PRIMITIVE_DTYPES[edetail[0]])
-    return [_value(store, ekind, edetail, item) for item in items]
+        if any(item is None for item in value):
+            return np.zeros(len(value), dtype=_PRIMITIVE_DTYPES[edetail[0]])
+        return np.asarray(value, dtype=_PRIMITIVE_DTYPES[edetail[0]])
+    return [_value(store, ekind, edetail, item) for item in value]
 
 
 _QOS_KIND = {
