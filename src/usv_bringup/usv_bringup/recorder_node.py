@@ -6,10 +6,10 @@ as serialized messages (no deserialization), with the topic's QoS, and writes th
 writer of :mod:`usv_bringup.bags` with the offered QoS recorded. Bag times are the node's ROS time at
 reception (sim time under ``use_sim_time``), as ``ros2 bag record --use-sim-time`` would write them.
 
-The pending MCAP chunk is closed and the file flushed every ``flush_period_s`` of wall time (0.5 s), so
-a recorder killed with SIGKILL loses at most the last second; such a bag has no summary and no
-``metadata.yaml``: :func:`usv_bringup.replay.repair_bag` rebuilds both. On Ctrl-C (SIGINT) the bag is
-closed properly.
+Callbacks queue the bytes with their reception time; a timer writes the queue, closes the pending MCAP
+chunk and flushes the file every ``flush_period_s`` of wall time (0.5 s), so a recorder killed with
+SIGKILL loses at most the last second; such a bag has no summary and no ``metadata.yaml``:
+:func:`usv_bringup.replay.repair_bag` rebuilds both. On Ctrl-C (SIGINT) the bag is closed properly.
 """
 from __future__ import annotations
 
@@ -72,18 +72,27 @@ class RecorderNode(Node):
             self.counts[topic] = 0
             self.create_subscription(message_class(msgtype), topic, self._writer_for(topic), _QOS[qos],
                                      raw=True)
-        self._flush = steady_timer(self, self.config.flush_period_s, self.writer.flush)
+        self._queue: list[tuple[str, int, bytes]] = []
+        self._flush = steady_timer(self, self.config.flush_period_s, self._write_queue)
         self.get_logger().info(f"recording {len(self.counts)} topics into {self.config.bag_path}")
 
     def _writer_for(self, topic: str):
-        def write(data: bytes) -> None:
-            # Writing the already serialized bytes is the caching: no parsing, no work beyond the copy.
-            self.writer.write_raw(topic, self.get_clock().now().nanoseconds, data)
+        def store(data: bytes) -> None:
+            # Bag time = reception time (ROS time); the timer writes.
+            self._queue.append((topic, self.get_clock().now().nanoseconds, data))
             self.counts[topic] += 1
-        return write
+        return store
+
+    def _write_queue(self) -> None:
+        """Write what arrived since the last call and flush the file (a kill loses at most one period)."""
+        queue, self._queue = self._queue, []
+        for topic, t_ns, data in queue:
+            self.writer.write_raw(topic, t_ns, data)
+        self.writer.flush()
 
     def close(self) -> None:
-        """Finish the bag (summary, metadata.yaml)."""
+        """Write what is queued and finish the bag (summary, metadata.yaml)."""
+        self._write_queue()
         self.writer.close()
         total = sum(self.counts.values())
         used = sum(1 for c in self.counts.values() if c)
