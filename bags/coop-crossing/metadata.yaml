@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 102000000000
-    message_count: 948
+    message_count: 940
     path: coop-crossing.mcap
     starting_time:
       nanoseconds_since_epoch: 0
-  message_count: 948
+  message_count: 940
   relative_file_paths:
   - coop-crossing.mcap
   ros_distro: rosbags
@@ -111,7 +111,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/ObstacleArray
       type_description_hash: 
         RIHS01_0db1f1340b73755c8c5eacb652dafae49caaad79564541e64147ccc7c73319ed
-  - message_count: 10
+  - message_count: 5
     topic_metadata:
       name: /usv/goal
       offered_qos_profiles:
@@ -249,7 +249,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/ObstacleArray
       type_description_hash: 
         RIHS01_0db1f1340b73755c8c5eacb652dafae49caaad79564541e64147ccc7c73319ed
-  - message_count: 9
+  - message_count: 6
     topic_metadata:
       name: /tv/goal
       offered_qos_profiles:
