@@ -29,24 +29,6 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> dict:
     return out
 
 
-def topic_loop_metrics(name: str, out: Path) -> dict:
-    """The in-process loop deciding on what the state topic carries (no gear rate delta_dot)."""
-    from usv_sim import vessels
-
-    original = vessels.CasAgent.decide
-
-    def decide(self, t, state, own, obstacles):
-        state = state.copy()
-        state[7] = 0.0  # usv_model.dynamics.DELTA_DOT: not a field of usv_msgs/OwnShipState
-        return original(self, t, state, own, obstacles)
-
-    vessels.CasAgent.decide = decide
-    try:
-        return in_process(name, out)
-    finally:
-        vessels.CasAgent.decide = original
-
-
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_graph_run_ends_cleanly_with_every_output(runs: dict, name: str) -> None:
     graph, _ = runs[name]
@@ -77,16 +59,16 @@ def test_graph_outcome_equals_in_process_outcome(runs: dict, name: str) -> None:
 
 
 @pytest.mark.parametrize("name", SCENARIOS)
-def test_graph_reproduces_the_loop_on_topic_state(runs: dict, name: str, tmp_path: Path) -> None:
-    """Given the same information (the state topic has no delta_dot) the graph decides exactly as the loop."""
-    graph, _ = runs[name]
-    local = topic_loop_metrics(name, tmp_path)
+def test_graph_reproduces_the_in_process_loop(runs: dict, name: str) -> None:
+    """The state topic carries the whole model state, so the graph decides exactly as the loop does."""
+    graph, local = runs[name]
     g = graph.metrics
     assert g["time_to_goal_s"] == local["time_to_goal_s"]
     assert g["path_length_m"] == pytest.approx(local["path_length_m"], abs=0.05)
     assert verdicts(g) == verdicts(local)
     a = np.loadtxt(graph.out / "trajectory.csv", delimiter=",", skiprows=1, usecols=(0, 2, 3))
-    b = np.loadtxt(tmp_path / "trajectory.csv", delimiter=",", skiprows=1, usecols=(0, 2, 3))
+    b = np.loadtxt(graph.out.parent / "in_process" / "trajectory.csv", delimiter=",", skiprows=1,
+                   usecols=(0, 2, 3))
     assert a.shape == b.shape
     assert np.max(np.abs(a - b)) <= 0.002  # the csv's mm rounding
 

@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 102000000000
-    message_count: 940
+    message_count: 947
     path: coop-crossing.mcap
     starting_time:
       nanoseconds_since_epoch: 0
-  message_count: 940
+  message_count: 947
   relative_file_paths:
   - coop-crossing.mcap
   ros_distro: rosbags
@@ -64,7 +64,7 @@ rosbag2_bagfile_information:
       serialization_format: cdr
       type: usv_msgs/msg/OwnShipState
       type_description_hash: 
-        RIHS01_e416af3c0827635956fe0bc2da65412498e2253285339edc5300bafe285fa608
+        RIHS01_5d6d1cd6488670140f39943369b84665e7aafde7e492d77843639b17780a5060
   - message_count: 103
     topic_metadata:
       name: /usv/targets
@@ -111,7 +111,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/ObstacleArray
       type_description_hash: 
         RIHS01_0db1f1340b73755c8c5eacb652dafae49caaad79564541e64147ccc7c73319ed
-  - message_count: 5
+  - message_count: 9
     topic_metadata:
       name: /usv/goal
       offered_qos_profiles:
@@ -202,7 +202,7 @@ rosbag2_bagfile_information:
       serialization_format: cdr
       type: usv_msgs/msg/OwnShipState
       type_description_hash: 
-        RIHS01_e416af3c0827635956fe0bc2da65412498e2253285339edc5300bafe285fa608
+        RIHS01_5d6d1cd6488670140f39943369b84665e7aafde7e492d77843639b17780a5060
   - message_count: 103
     topic_metadata:
       name: /tv/targets
@@ -249,7 +249,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/ObstacleArray
       type_description_hash: 
         RIHS01_0db1f1340b73755c8c5eacb652dafae49caaad79564541e64147ccc7c73319ed
-  - message_count: 6
+  - message_count: 9
     topic_metadata:
       name: /tv/goal
       offered_qos_profiles:

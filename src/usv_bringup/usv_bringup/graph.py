@@ -104,6 +104,11 @@ class NodeSpec:
             return f"{self.package}.{self.executable}"
 
     @property
+    def fqn(self) -> str:
+        """Fully qualified node name, ``/namespace/name`` (``/name`` at the root)."""
+        return f"{self.namespace.rstrip('/')}/{self.name}"
+
+    @property
     def label(self) -> str:
         """``namespace/name`` without the leading slash: the log prefix and how errors name the node."""
         ns = self.namespace.strip("/")
@@ -332,6 +337,28 @@ def node_arguments(spec: NodeSpec, params_file: Path | None = None) -> list[str]
     return args
 
 
+def run_parameters(graph: Graph, spec: NodeSpec, bag_path: Path, sim_log: Path) -> dict[str, Any]:
+    """
+    ``spec``'s graph parameters completed for one run (``usv-cas launch`` and ``sim.launch.py`` alike).
+
+    The sim waits before t = 0 for every other node and, when the graph records, until the recorder
+    subscribes to every topic it records (a node is visible before its subscriptions are, and lockstep
+    would otherwise run its first seconds past a recorder that is still subscribing); the recorder
+    writes to ``bag_path``, the sim its run log to ``sim_log``.
+    """
+    params = dict(spec.params)
+    if spec.executable == "sim_node":
+        others = [n.fqn for n in graph.nodes if n.executable != "sim_node"]
+        params.setdefault("wait_for_nodes", others)
+        params.setdefault("wait_for_subscriptions", [
+            f"{n.fqn} {topic}" for n in graph.nodes if n.executable == "recorder_node"
+            for topic, _type, _qos in topics_of(list(n.params.get("namespaces", graph.namespaces)))])
+        params.setdefault("log_path", str(sim_log))
+    if spec.executable == "recorder_node":
+        params.setdefault("bag_path", str(bag_path))
+    return params
+
+
 def native_node_descriptions(graph: Graph, out_dir: str | Path) -> list[dict[str, Any]]:
     """
     What ``sim.launch.py`` turns into ``launch_ros.actions.Node`` actions: one dict per node with
@@ -340,15 +367,9 @@ def native_node_descriptions(graph: Graph, out_dir: str | Path) -> list[dict[str
     sets them). The sim comes last and is marked ``ends_run``.
     """
     out_dir = Path(out_dir)
-    others = [f"{n.namespace.rstrip('/')}/{n.name}" for n in graph.nodes if n.executable != "sim_node"]
     out = []
     for spec in sorted(graph.nodes, key=lambda n: n.executable == "sim_node"):
-        params = dict(spec.params)
-        if spec.executable == "sim_node":
-            params.setdefault("wait_for_nodes", others)
-            params.setdefault("log_path", str(out_dir / ".launch" / "sim_log.npz"))
-        if spec.executable == "recorder_node":
-            params.setdefault("bag_path", str(out_dir / ".launch" / "run"))
+        params = run_parameters(graph, spec, out_dir / ".launch" / "run", out_dir / ".launch" / "sim_log.npz")
         defaults = config_dir(spec.package) / f"{spec.config_name}.yaml"
         out.append({"package": spec.package, "executable": spec.executable, "name": spec.name,
                     "namespace": spec.namespace, "ends_run": spec.executable == "sim_node",

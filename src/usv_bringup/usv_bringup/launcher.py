@@ -29,7 +29,7 @@ from typing import TextIO
 
 import yaml
 
-from .graph import Graph, NodeSpec, node_arguments, params_file_document
+from .graph import Graph, NodeSpec, node_arguments, params_file_document, run_parameters
 
 #: Wall time after the sim's exit before the other nodes are stopped (last messages reach the recorder).
 DRAIN_S = 0.5
@@ -116,15 +116,8 @@ class GraphLauncher:
         (self.work / "params").mkdir(parents=True, exist_ok=True)
         if self.bag_dir.exists():
             raise LaunchError(f"{self.bag_dir} exists: use a fresh output directory")
-        others = [f"{n.namespace.rstrip('/')}/{n.name}" for n in self.graph.nodes
-                  if n.executable != "sim_node"]
         for spec in self.graph.nodes:
-            params = dict(spec.params)
-            if spec.executable == "sim_node":
-                params.setdefault("wait_for_nodes", others)
-                params.setdefault("log_path", str(self.sim_log))
-            if spec.executable == "recorder_node":
-                params.setdefault("bag_path", str(self.bag_dir))
+            params = run_parameters(self.graph, spec, self.bag_dir, self.sim_log)
             spec = NodeSpec(spec.name, spec.package, spec.executable, spec.namespace, params)
             pfile = self.work / "params" / f"{spec.label.replace('/', '__')}.yaml"
             pfile.write_text(yaml.safe_dump(params_file_document(spec), sort_keys=False))

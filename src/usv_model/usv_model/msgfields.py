@@ -58,6 +58,7 @@ def own_ship_state_fields(state: np.ndarray, t: float, vessel_id: str, radius_m:
         "v_mps": v,
         "r_radps": r,
         "delta_rad": float(state[dyn.DELTA]),
+        "delta_rate_radps": float(state[dyn.DELTA_DOT]),
         "delta_cmd_rad": float(state[dyn.DELTA_R]),
         "n_rps": float(state[dyn.N]),
         "radius_m": float(radius_m),
@@ -68,13 +69,15 @@ def state_from_own_ship(msg: Any) -> tuple[np.ndarray, float]:
     """
     Full model state (NED) and time [s] of an OwnShipState message (rclpy or rosbags object).
 
-    The gear rate ``delta_dot`` is not on the topic and is returned as 0.
+    The message carries the whole state, the gear rate included, so a controller fed from the topic
+    predicts from the same state as one fed in process.
     """
     s = np.zeros(dyn.STATE_SIZE)
     s[dyn.X], s[dyn.Y] = msg.y_m, msg.x_m
     s[dyn.PSI] = yaw_to_psi(msg.yaw_rad)
     s[dyn.U], s[dyn.V], s[dyn.R] = flu_to_frd(msg.u_mps, msg.v_mps, msg.r_radps)
     s[dyn.DELTA] = msg.delta_rad
+    s[dyn.DELTA_DOT] = msg.delta_rate_radps
     s[dyn.DELTA_R] = msg.delta_cmd_rad
     s[dyn.N] = msg.n_rps
     return s, stamp_seconds(msg.header.stamp)
@@ -83,8 +86,8 @@ def state_from_own_ship(msg: Any) -> tuple[np.ndarray, float]:
 def own_ship_state_problems(msg: Any, max_speed_mps: float = 50.0) -> list[str]:
     """Reasons an OwnShipState cannot be used (non-finite or out-of-range fields); empty when fine."""
     problems = []
-    for name in ("x_m", "y_m", "yaw_rad", "u_mps", "v_mps", "r_radps", "delta_rad", "delta_cmd_rad",
-                 "n_rps", "radius_m"):
+    for name in ("x_m", "y_m", "yaw_rad", "u_mps", "v_mps", "r_radps", "delta_rad", "delta_rate_radps",
+                 "delta_cmd_rad", "n_rps", "radius_m"):
         value = getattr(msg, name)
         if not math.isfinite(value):
             problems.append(f"{name} is not finite ({value})")

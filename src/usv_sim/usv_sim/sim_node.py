@@ -81,6 +81,8 @@ PARAMS = (
               "reach late subscribers [s].", 0.0, 60.0),
     ParamSpec("wait_for_nodes", [], "Fully qualified names of nodes to wait for before t = 0.",
               string_array=True),
+    ParamSpec("wait_for_subscriptions", [], "Entries 'NODE_FQN TOPIC': before t = 0 each node must "
+              "subscribe to its topic (the recorder to everything it records).", string_array=True),
     ParamSpec("min_state_subscribers", 3, "Subscribers each vessel's state topic must have before t = 0 "
               "(tracker, colregs, fcsmpc).", 0, 100),
     ParamSpec("odom_period_s", 0.1, "Period of odom at real-time pace (sim time) [s].", 0.1, 3600.0),
@@ -103,6 +105,7 @@ class SimNodeConfig:
     startup_timeout_s: float
     settle_s: float
     wait_for_nodes: tuple[str, ...]
+    wait_for_subscriptions: tuple[str, ...]
     min_state_subscribers: int
     odom_period_s: float
     lockstep_odom_period_s: float
@@ -148,6 +151,7 @@ class SimNode(Node):
         super().__init__("sim")
         values = declare_parameters(self, PARAMS)
         values["wait_for_nodes"] = tuple(values["wait_for_nodes"])
+        values["wait_for_subscriptions"] = tuple(values["wait_for_subscriptions"])
         self.config = SimNodeConfig(**values)
         if not self.config.scenario:
             raise ValueError("parameter 'scenario' is required")
@@ -223,10 +227,28 @@ class SimNode(Node):
         names = {f"{ns.rstrip('/')}/{n}" for n, ns in self.get_node_names_and_namespaces()}
         if any(fqn not in names for fqn in self.config.wait_for_nodes):
             return False
+        if not self._subscriptions_complete():
+            return False
         for io in self.io.values():
             if self.count_publishers(f"{io.ns}/pod_cmd") < 1:
                 return False
             if self.count_subscribers(f"{io.ns}/state") < self.config.min_state_subscribers:
+                return False
+        return True
+
+    def _subscriptions_complete(self) -> bool:
+        """Whether every ``NODE_FQN TOPIC`` entry of wait_for_subscriptions is subscribed (graph view)."""
+        wanted: dict[str, set[str]] = {}
+        for entry in self.config.wait_for_subscriptions:
+            fqn, _, topic = entry.partition(" ")
+            wanted.setdefault(fqn, set()).add(topic)
+        for fqn, topics in wanted.items():
+            ns, _, name = fqn.rpartition("/")
+            try:
+                have = {t for t, _types in self.get_subscriber_names_and_types_by_node(name, ns or "/")}
+            except RuntimeError:  # NodeNameNonExistentError: not (or no longer) in the graph
+                return False
+            if not topics <= have:
                 return False
         return True
 
