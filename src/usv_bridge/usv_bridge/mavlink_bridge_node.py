@@ -20,12 +20,10 @@ import os
 import time
 from dataclasses import dataclass
 
-import rclpy
 from pymavlink import mavutil
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
-from usv_model.base_node import InputGate, ParamSpec, declare_parameters, steady_timer
+from usv_model.base_node import InputGate, ParamSpec, declare_parameters, run_node, steady_timer
 from usv_model.conversions import COMMAND_QOS, RELIABLE_QOS, STATE_QOS, to_ros
 from usv_model.msgfields import own_ship_state_fields, pod_command_problems
 from usv_msgs.msg import OwnShipState, PodCommand, TargetTrackArray
@@ -188,8 +186,8 @@ class MavlinkBridgeNode(Node):
                                      mavutil.mavlink.MAV_AUTOPILOT_INVALID, 0, 0,
                                      mavutil.mavlink.MAV_STATE_ACTIVE)
 
-    def release(self) -> None:
-        """Hand every channel back to the autopilot."""
+    def close(self) -> None:
+        """Hand every channel back to the autopilot (run_node calls this on the way out)."""
         if self.last_cmd is not None:
             self._send_override([0] * 8)
 
@@ -201,21 +199,8 @@ class MavlinkBridgeNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    """Run the bridge until Ctrl-C; releases the RC overrides on the way out."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = MavlinkBridgeNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.release()
-            print(f"[INFO] {node.summary()}", flush=True)
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    """Run the bridge until Ctrl-C; it releases the RC overrides on the way out."""
+    return run_node(MavlinkBridgeNode, args)
 
 
 if __name__ == "__main__":

@@ -16,12 +16,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-from usv_model.base_node import ParamSpec, declare_parameters, steady_timer
+from usv_model.base_node import ParamSpec, declare_parameters, run_node, steady_timer
 from usv_model.conversions import LATCHED_QOS, message_class
 
 from .bags import BagWriter
@@ -101,19 +99,7 @@ class RecorderNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Record until Ctrl-C, then close the bag."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = RecorderNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.close()
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(RecorderNode, args)
 
 
 if __name__ == "__main__":

@@ -12,12 +12,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import rclpy
 from geometry_msgs.msg import PointStamped
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
-from usv_model.base_node import INPUT_QOS, InputGate, ParamSpec, declare_parameters, steady_timer
+from usv_model.base_node import INPUT_QOS, InputGate, ParamSpec, declare_parameters, run_node, steady_timer
 from usv_model.conversions import LATCHED_QOS, to_ros
 from usv_model.msgfields import header_fields, own_ship_state_problems
 from usv_msgs.msg import OwnShipState
@@ -106,18 +104,7 @@ class TaskNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run the task node until Ctrl-C."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = TaskNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(TaskNode, args)
 
 
 if __name__ == "__main__":

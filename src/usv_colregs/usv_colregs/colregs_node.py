@@ -13,8 +13,6 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from usv_model.base_node import (
@@ -24,6 +22,7 @@ from usv_model.base_node import (
     declare_parameters,
     gate_summary,
     is_new_control_instant,
+    run_node,
     steady_timer,
 )
 from usv_model.conversions import RELIABLE_QOS, to_ros
@@ -158,20 +157,7 @@ class ColregsNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run the colregs node until Ctrl-C."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = ColregsNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            # The context is shut down by now (Ctrl-C): no rosout, plain stdout (the launcher prefixes it).
-            print(f"[INFO] {node.summary()}", flush=True)
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(ColregsNode, args)
 
 
 if __name__ == "__main__":

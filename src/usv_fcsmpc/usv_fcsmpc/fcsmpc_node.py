@@ -19,10 +19,8 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-import rclpy
 from geometry_msgs.msg import PointStamped
 from nav_msgs.msg import Path
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from usv_colregs.msgfields import encounter_array_problems, encounters_from_array
@@ -34,6 +32,7 @@ from usv_model.base_node import (
     declare_parameters,
     gate_summary,
     is_new_control_instant,
+    run_node,
     steady_timer,
 )
 from usv_model.conversions import COMMAND_QOS, DEFAULT_QOS, RELIABLE_QOS, to_ros
@@ -259,20 +258,7 @@ class FcsMpcNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run the fcsmpc node until Ctrl-C."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = FcsMpcNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            # The context is shut down by now (Ctrl-C): no rosout, plain stdout (the launcher prefixes it).
-            print(f"[INFO] {node.summary()}", flush=True)
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(FcsMpcNode, args)
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@ This module imports rclpy (its name ends in ``_node``, DESIGN.md's rule); the co
   ``ParameterDescriptor`` (description, range); the node reads the values into its frozen dataclass.
 * :func:`steady_timer`: a timer on the steady clock, for work that must run while sim time stands still
   (lockstep) and for watchdogs.
+* :func:`run_node`: the whole ``main()`` of a node that spins until Ctrl-C (STYLE.md's pattern).
 * :class:`InputGate`: the validation edge of a subscription: a bad message is dropped, counted and
   logged (throttled), and the node keeps running.
 """
@@ -17,8 +18,10 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.timer import Timer
@@ -143,3 +146,29 @@ class InputGate:
 def gate_summary(gates: Iterable[InputGate]) -> str:
     """``topic: accepted/dropped`` of each gate, for the node's final log line."""
     return ", ".join(f"{g.topic}: {g.accepted} ok / {g.dropped} dropped" for g in gates)
+
+
+def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> int:
+    """
+    The ``main()`` of a node: init, build, spin until Ctrl-C or external shutdown, then wind down.
+
+    On the way out the node's ``close()`` runs if it has one (close a bag, release the outputs), then
+    its ``summary()`` is printed if it has one: on plain stdout, because the context is shut down by then
+    (no rosout) and the launcher prefixes the line with the node's name. Returns the exit status 0.
+    """
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = make_node()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            if hasattr(node, "close"):
+                node.close()
+            if hasattr(node, "summary"):
+                print(f"[INFO] {node.summary()}", flush=True)
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

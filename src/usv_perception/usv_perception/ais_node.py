@@ -15,11 +15,9 @@ import socket
 from dataclasses import dataclass
 from pathlib import Path
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
-from usv_model.base_node import ParamSpec, declare_parameters
+from usv_model.base_node import ParamSpec, declare_parameters, run_node
 from usv_model.conversions import RELIABLE_QOS, to_ros
 from usv_msgs.msg import TargetTrackArray
 
@@ -126,19 +124,7 @@ class AisNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run the AIS node until Ctrl-C."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = AisNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            print(f"[INFO] {node.summary()}", flush=True)
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(AisNode, args)
 
 
 if __name__ == "__main__":
