@@ -126,26 +126,14 @@ def run_log_from_graph(scenario: Any, sim_log: Path, bag: Path | None) -> Any:
 
 def write_outputs(scenario: Any, sim_log: Path, out_dir: Path, report: bool = True) -> dict[str, Any]:
     """Write trajectory.csv, metrics.json (with a ``graph`` block) and report.png; return the metrics."""
-    from usv_sim.cli import evaluate_encounters
-    from usv_sim.outputs import compute_metrics, write_metrics, write_trajectory
+    from usv_sim.outputs import write_run_outputs
 
     bag = out_dir / BAG_FILE
     log = run_log_from_graph(scenario, sim_log, bag if bag.exists() else None)
-    csv = write_trajectory(log, out_dir / "trajectory.csv")
-    # As usv_sim.cli.execute does for in-process runs: every pod-driven vessel's encounters evaluated.
-    encounters = {vid: evaluate_encounters(csv, log, vid) for vid in log.agents}
-    metrics = compute_metrics(log, encounters[scenario.own.id])
-    for vid, coop in metrics["cooperative"].items():
-        coop["encounters"] = encounters.get(vid, [])
     summary = json.loads(sim_log.with_suffix(".json").read_text())
-    metrics["graph"] = {k: summary[k] for k in ("end_reason", "real_time_factor", "speed_ratio", "vessels")
-                        if k in summary}
-    write_metrics(metrics, out_dir / "metrics.json")
-    if report:
-        from usv_sim.report import write_report
-
-        write_report(log, metrics, out_dir / "report.png")
-    return metrics
+    keys = ("end_reason", "real_time_factor", "speed_ratio", "vessels")
+    graph = {k: summary[k] for k in keys if k in summary}
+    return write_run_outputs(log, scenario.own.id, out_dir, bag=False, report=report, extra={"graph": graph})
 
 
 def encounter_verdicts(metrics: dict[str, Any]) -> list[tuple[Any, ...]]:

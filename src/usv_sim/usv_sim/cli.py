@@ -113,7 +113,7 @@ def _encounter_line(enc: dict[str, Any]) -> str:
 def execute(scenario: Any, out: Path, *, bag: bool = True, report: bool = True,
             progress: Any = None) -> dict[str, Any]:
     """
-    Run ``scenario`` and write its outputs to ``out`` (which must exist).
+    Run ``scenario`` in-process and write its outputs to ``out`` (created if missing).
 
     Returns
     -------
@@ -121,37 +121,11 @@ def execute(scenario: Any, out: Path, *, bag: bool = True, report: bool = True,
         ``log`` (the RunLog), ``metrics`` (the metrics.json document), ``output_time_s``.
     """
     from .loop import run_scenario
-    from .outputs import compute_metrics, write_metrics, write_trajectory
+    from .outputs import write_run_outputs
 
     log = run_scenario(scenario, progress=progress)
     t0 = time.perf_counter()
-    csv = write_trajectory(log, out / "trajectory.csv")
-    encounters = {vid: evaluate_encounters(csv, log, vid) for vid in log.agents}
-    metrics = compute_metrics(log, encounters[scenario.own.id])
-    for vid, coop in metrics["cooperative"].items():
-        coop["encounters"] = encounters.get(vid, [])
-    write_metrics(metrics, out / "metrics.json")
-    if bag:
-        from .recording import write_bag
-
-        write_bag(log, out)
-    if report:
-        from .report import write_report
-
-        write_report(log, metrics, out / "report.png")
+    metrics = write_run_outputs(log, scenario.own.id, out, bag=bag, report=report)
     return {"log": log, "metrics": metrics, "output_time_s": time.perf_counter() - t0}
 
 
-def evaluate_encounters(trajectory_csv: Path, log: Any, own_id: str) -> list[dict[str, Any]]:
-    """
-    The usv_colregs evaluator's verdicts for ``own_id`` against every other vessel of the run.
-
-    Uses that vessel's own COLREGs configuration (thresholds, own radius) and every vessel's radius.
-    """
-    from usv_colregs.evaluator import evaluate_trajectory
-
-    radii = {v.id: v.radius_m for v in log.vessels.values()}
-    agent = log.agents.get(own_id)
-    config = agent.config.colregs if agent is not None else None
-    return [v.to_dict() for v in evaluate_trajectory(trajectory_csv, own_id=own_id, config=config,
-                                                     radii=radii)]

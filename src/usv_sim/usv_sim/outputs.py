@@ -175,3 +175,48 @@ def check_passed(metrics: dict[str, Any]) -> tuple[bool, list[str]]:
             clear = coop["min_clearance_m"]["all"]
             problems.append(f"cooperative vessel {vid} collided (min clearance {clear} m)")
     return not problems, problems
+
+
+def evaluate_encounters(trajectory_csv: Path, log: Any, own_id: str) -> list[dict[str, Any]]:
+    """
+    The usv_colregs evaluator's verdicts for ``own_id`` against every other vessel of the run.
+
+    Uses that vessel's own COLREGs configuration (thresholds, own radius) and every vessel's radius.
+    """
+    from usv_colregs.evaluator import evaluate_trajectory
+
+    radii = {v.id: v.radius_m for v in log.vessels.values()}
+    agent = log.agents.get(own_id)
+    config = agent.config.colregs if agent is not None else None
+    return [v.to_dict() for v in evaluate_trajectory(trajectory_csv, own_id=own_id, config=config,
+                                                     radii=radii)]
+
+
+def write_run_outputs(log: RunLog, own_id: str, out: Path, *, bag: bool = True, report: bool = True,
+                      extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """
+    Write a run's files into ``out`` (created if missing) and return its metrics.json document.
+
+    ``trajectory.csv``, then ``metrics.json`` with the evaluator's verdicts for every pod-driven vessel
+    (``extra`` entries added at the top level, e.g. the graph block of ``usv-cas launch``), then the bag
+    ``run.mcap`` (when ``bag``) and ``report.png`` (when ``report``). The in-process loop and the node
+    graph both write their outputs through this function.
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    csv = write_trajectory(log, out / "trajectory.csv")
+    encounters = {vid: evaluate_encounters(csv, log, vid) for vid in log.agents}
+    metrics = compute_metrics(log, encounters[own_id])
+    for vid, coop in metrics["cooperative"].items():
+        coop["encounters"] = encounters.get(vid, [])
+    metrics.update(extra or {})
+    write_metrics(metrics, out / "metrics.json")
+    if bag:
+        from .recording import write_bag
+
+        write_bag(log, out)
+    if report:
+        from .report import write_report
+
+        write_report(log, metrics, out / "report.png")
+    return metrics
