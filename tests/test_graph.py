@@ -93,9 +93,10 @@ def test_bag_has_pod_cmd_at_one_hertz_of_sim_time(runs: dict, name: str) -> None
     graph, _ = runs[name]
     end_t = graph.summary["sim_time_s"]
     counts = _mcap_counts(graph.out / "run.mcap")
-    assert abs(counts["/usv/pod_cmd"] - end_t / 1.0) <= 1.0, (counts["/usv/pod_cmd"], end_t)
     stamps = _pod_cmd_state_stamps(graph.out / "run.mcap", "/usv/pod_cmd")
-    assert np.allclose(np.diff(stamps), 1.0)
+    missing = sorted(set(range(round(end_t) + 1)) - {round(s) for s in stamps})
+    assert abs(counts["/usv/pod_cmd"] - end_t / 1.0) <= 1.0, (counts["/usv/pod_cmd"], end_t, missing)
+    assert np.allclose(np.diff(stamps), 1.0), missing
 
 
 def test_bag_reads_with_mcap_ros2_support(runs: dict) -> None:

@@ -6,6 +6,6 @@
     lockstep_timeout_s: 2.0      # wall time to wait for a pod_cmd before a missed deadline
     command_timeout_s: 3.0       # sim time without pod_cmd before the safe command (n = 0, delta = 0)
     startup_timeout_s: 120.0
-    settle_s: 0.5
+    settle_s: 2.0
     min_state_subscribers: 3     # tracker, colregs, fcsmpc of each vessel
     progress_period_s: 20.0

@@ -77,8 +77,8 @@ PARAMS = (
               "the safe command n = 0, delta = 0 [s].", 0.1, 3600.0),
     ParamSpec("startup_timeout_s", 120.0, "Wall time to wait for the graph before giving up [s].",
               0.0, 3600.0),
-    ParamSpec("settle_s", 0.5, "Wall time to wait after the graph is complete, for latched topics to "
-              "reach late subscribers [s].", 0.0, 60.0),
+    ParamSpec("settle_s", 2.0, "Wall time to wait after the graph is complete, for latched topics to "
+              "reach late subscribers and every writer to match the recorder [s].", 0.0, 60.0),
     ParamSpec("wait_for_nodes", [], "Fully qualified names of nodes to wait for before t = 0.",
               string_array=True),
     ParamSpec("wait_for_subscriptions", [], "Entries 'NODE_FQN TOPIC': before t = 0 each node must "
