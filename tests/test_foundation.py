@@ -133,3 +133,11 @@ def test_bag_builder_fills_fixed_size_arrays_and_refuses_wrong_lengths() -> None
         build("nav_msgs/msg/Odometry", {"pose": {"covariance": [1.0, 2.0]}})
     with pytest.raises(KeyError, match="no field"):
         build("usv_msgs/msg/PodCommand", {"rudder": 1.0})
+
+
+def test_the_lark_module_is_lark_1_not_lark_parser() -> None:
+    # ros-rosidl-parser depends on lark-parser 0.12, which ships the same `lark` module as the pinned
+    # lark 1.x and imports the deprecated sre_parse; scripts/setup.sh makes lark 1.x's files win.
+    import lark
+
+    assert int(lark.__version__.split(".")[0]) >= 1, lark.__version__

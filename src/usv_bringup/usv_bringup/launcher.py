@@ -127,8 +127,11 @@ class GraphLauncher:
     # ------------------------------------------------------------------ processes
     def _say(self, text: str) -> None:
         with self._lock:
-            self.stream.write(text + "\n")
-            self.stream.flush()
+            try:
+                self.stream.write(text + "\n")
+                self.stream.flush()
+            except ValueError:  # the caller closed its stream after run(): the line is still in lines
+                pass
 
     def _pump(self, node: NodeProcess) -> None:
         proc = node.process
