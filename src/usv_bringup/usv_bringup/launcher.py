@@ -275,7 +275,12 @@ class GraphLauncher:
 
     def run(self, timeout_s: float | None = None, on_started: Callable[[GraphLauncher], None] | None = None
             ) -> None:
-        """Start, wait for the scenario end, drain and stop; Ctrl-C stops too. Raises LaunchError."""
+        """
+        Start, wait for the scenario end, drain and stop. Raises LaunchError.
+
+        Every node is stopped whatever ends the run: the scenario, Ctrl-C, a dead node, or an exception
+        in ``on_started`` (a fault-injection test that fails must not leave its nodes running).
+        """
         self.start()
         try:
             if on_started is not None:
@@ -284,9 +289,6 @@ class GraphLauncher:
             time.sleep(DRAIN_S)
         except KeyboardInterrupt:
             self._say("[launch] interrupted: stopping every node")
-            self.stop()
             raise
-        except LaunchError:
+        finally:
             self.stop()
-            raise
-        self.stop()
