@@ -31,6 +31,30 @@ from rosbags.typesys.store import Typestore
 
 MSG_PACKAGE = "usv_msgs"
 
+#: DESIGN.md's topic table for one vessel namespace: (suffix, message type, QoS kind of :func:`qos_profile`).
+#: The in-process bag writer, the recorder node and the graph files all use this one table.
+VESSEL_TOPICS: tuple[tuple[str, str, str], ...] = (
+    ("state", "usv_msgs/msg/OwnShipState", "reliable1"),
+    ("odom", "nav_msgs/msg/Odometry", "default"),
+    ("ais/reports", "usv_msgs/msg/TargetTrackArray", "reliable"),
+    ("targets", "usv_msgs/msg/TargetTrackArray", "reliable"),
+    ("obstacles", "usv_msgs/msg/ObstacleArray", "latched"),
+    ("goal", "geometry_msgs/msg/PointStamped", "latched"),
+    ("encounters", "usv_msgs/msg/EncounterArray", "reliable"),
+    ("pod_cmd", "usv_msgs/msg/PodCommand", "reliable1"),
+    ("cas/status", "usv_msgs/msg/CasStatus", "default"),
+    ("cas/predicted_path", "nav_msgs/msg/Path", "default"),
+)
+CLOCK_TOPIC = ("/clock", "rosgraph_msgs/msg/Clock", "clock")
+
+
+def topics_of(namespaces: list[str]) -> list[tuple[str, str, str]]:
+    """Every graph topic ``(name, type, qos kind)`` of the given vessel namespaces, /clock first."""
+    out = [CLOCK_TOPIC]
+    for ns in namespaces:
+        out += [(f"{ns.rstrip('/')}/{suffix}", msgtype, qos) for suffix, msgtype, qos in VESSEL_TOPICS]
+    return out
+
 
 class BagError(Exception):
     """A bag cannot be written or read (names the bag and what went wrong)."""

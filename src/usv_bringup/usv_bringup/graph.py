@@ -29,23 +29,10 @@ from typing import Any
 
 import yaml
 
+from .bags import CLOCK_TOPIC, VESSEL_TOPICS, topics_of  # noqa: F401  (the topic table lives there)
+
 GRAPH_SCHEMA = "usv-graph/1"
 OWN_NAMESPACE = "/usv"
-
-#: Topics of one vessel namespace: (suffix, message type, QoS kind of usv_bringup.bags). DESIGN.md table.
-VESSEL_TOPICS: tuple[tuple[str, str, str], ...] = (
-    ("state", "usv_msgs/msg/OwnShipState", "reliable1"),
-    ("odom", "nav_msgs/msg/Odometry", "default"),
-    ("ais/reports", "usv_msgs/msg/TargetTrackArray", "reliable"),
-    ("targets", "usv_msgs/msg/TargetTrackArray", "reliable"),
-    ("obstacles", "usv_msgs/msg/ObstacleArray", "latched"),
-    ("goal", "geometry_msgs/msg/PointStamped", "latched"),
-    ("encounters", "usv_msgs/msg/EncounterArray", "reliable"),
-    ("pod_cmd", "usv_msgs/msg/PodCommand", "reliable1"),
-    ("cas/status", "usv_msgs/msg/CasStatus", "default"),
-    ("cas/predicted_path", "nav_msgs/msg/Path", "default"),
-)
-CLOCK_TOPIC = ("/clock", "rosgraph_msgs/msg/Clock", "clock")
 
 #: The executables of each package and their modules (console script = module:main).
 EXECUTABLES: dict[tuple[str, str], str] = {
@@ -61,14 +48,6 @@ EXECUTABLES: dict[tuple[str, str], str] = {
 
 class GraphError(ValueError):
     """A graph file or scenario reference cannot be used (names the file and the key)."""
-
-
-def topics_of(namespaces: list[str]) -> list[tuple[str, str, str]]:
-    """Every graph topic ``(name, type, qos kind)`` of the given vessel namespaces, /clock first."""
-    out = [CLOCK_TOPIC]
-    for ns in namespaces:
-        out += [(f"{ns.rstrip('/')}/{suffix}", msgtype, qos) for suffix, msgtype, qos in VESSEL_TOPICS]
-    return out
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
+from usv_bringup.bags import VESSEL_TOPICS, BagWriter
 from usv_colregs.msgfields import encounter_array_fields
 from usv_fcsmpc.msgfields import path_fields
 from usv_model.msgfields import own_ship_state_fields, pod_command_fields
@@ -35,21 +36,6 @@ from .msgfields import (
 
 BAG_FILE = "run.mcap"
 _NS = 1_000_000_000
-
-#: (suffix, message type, QoS kind of usv_bringup.bags) of every per-vessel topic.
-VESSEL_TOPICS = (
-    ("state", "usv_msgs/msg/OwnShipState", "reliable1"),
-    ("odom", "nav_msgs/msg/Odometry", "default"),
-    ("ais/reports", "usv_msgs/msg/TargetTrackArray", "reliable"),
-    ("targets", "usv_msgs/msg/TargetTrackArray", "reliable"),
-    ("obstacles", "usv_msgs/msg/ObstacleArray", "latched"),
-    ("goal", "geometry_msgs/msg/PointStamped", "latched"),
-    ("encounters", "usv_msgs/msg/EncounterArray", "reliable"),
-    ("pod_cmd", "usv_msgs/msg/PodCommand", "reliable1"),
-    ("cas/status", "usv_msgs/msg/CasStatus", "default"),
-    ("cas/predicted_path", "nav_msgs/msg/Path", "default"),
-)
-
 
 def _ns(t: float) -> int:
     return round(t * _NS)
@@ -73,8 +59,6 @@ def write_bag(log: RunLog, out_dir: str | Path) -> Path:
 
     An existing bag in ``out_dir`` is replaced.
     """
-    from usv_bringup.bags import BagWriter
-
     out_dir = Path(out_dir)
     specs = {v.id: v for v in log.scenario.all_vessels}
     tmp_root = Path(tempfile.mkdtemp(prefix=".bag-", dir=out_dir))
