@@ -142,7 +142,8 @@ def test_player_plays_a_fixture_on_its_topics(tmp_path: Path) -> None:
     assert listener.stdout is not None
     assert listener.stdout.readline().strip() == "ready"
     player = subprocess.run([sys.executable, "-m", "usv_bringup.player_node", "--ros-args", "-p",
-                             f"bag_path:={bag}", "-p", "rate:=0.0", "-p", "start_paused_s:=3.0"], env=env,
+                             f"bag_path:={bag}", "-p", "rate:=0.0", "-p", "start_paused_s:=1.0",
+                             "-p", "wait_for_topics:=[/usv/pod_cmd]"], env=env,
                             capture_output=True, text=True, timeout=60.0)
     assert player.returncode == 0, player.stdout + player.stderr
     out = listener.communicate(timeout=60.0)[0]

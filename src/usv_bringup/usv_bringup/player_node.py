@@ -36,6 +36,9 @@ PARAMS = (
     ParamSpec("topics", ["*"], "Topics to play; ['*'] = every topic of the bag.", string_array=True),
     ParamSpec("start_paused_s", 0.5, "Wall time to let subscribers match before the first message [s].",
               0.0, 60.0),
+    ParamSpec("wait_for_topics", [], "Topics that must have a matched subscriber before playing starts "
+              "(after start_paused_s, for at most start_timeout_s).", string_array=True),
+    ParamSpec("start_timeout_s", 30.0, "Longest wait for wait_for_topics' subscribers [s].", 0.0, 3600.0),
     ParamSpec("linger_s", 1.0, "Wall time to stay up after the last message, so that reliable deliveries "
               "complete before the publishers go [s].", 0.0, 60.0),
 )
@@ -49,6 +52,8 @@ class PlayerConfig:
     rate: float
     topics: tuple[str, ...]
     start_paused_s: float
+    wait_for_topics: tuple[str, ...]
+    start_timeout_s: float
     linger_s: float
 
 
@@ -77,6 +82,7 @@ class PlayerNode(Node):
         super().__init__("player")
         values = declare_parameters(self, PARAMS)
         values["topics"] = tuple(values["topics"])
+        values["wait_for_topics"] = tuple(values["wait_for_topics"])
         self.config = PlayerConfig(**values)
         if not self.config.bag_path:
             raise ValueError("parameter 'bag_path' is required")
@@ -100,7 +106,7 @@ class PlayerNode(Node):
     def _on_timer(self) -> None:
         now = time.monotonic()
         if self.t0_wall is None:
-            if now - self.start_wall < self.config.start_paused_s:
+            if now - self.start_wall < self.config.start_paused_s or not self._subscribers_matched(now):
                 return
             self.t0_wall = now
         budget = 200  # messages per tick at most, so that the executor stays responsive
@@ -120,6 +126,18 @@ class PlayerNode(Node):
                 self.get_logger().info(f"played {self.index} messages")
             if now - self.end_wall >= self.config.linger_s:
                 self.finished.set_result(self.index)
+
+
+    def _subscribers_matched(self, now: float) -> bool:
+        """Whether every wait_for_topics publisher has a matched subscriber (or the wait timed out)."""
+        waiting = [t for t in self.config.wait_for_topics
+                   if t in self.pubs and self.pubs[t].get_subscription_count() < 1]
+        if waiting and now - self.start_wall < self.config.start_paused_s + self.config.start_timeout_s:
+            return False
+        if waiting:
+            self.get_logger().warning(
+                f"no subscriber on {waiting} after {self.config.start_timeout_s} s; playing anyway")
+        return True
 
 
 def _time_msg(t_ns: int):
