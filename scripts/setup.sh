@@ -25,11 +25,11 @@ if [ "$(cat "$pip_stamp" 2>/dev/null || true)" != "$pip_hash" ]; then
   say "installing pinned dependencies (ROS 2 Jazzy wheels, numpy, ...)"
   # uv (from PyPI) installs the ~150 pinned wheels in ~15 s where pip takes ~50 s; pip is the fallback.
   if "$PY" -m pip install -q "uv==$UV_VERSION" && [ -x "$VENV/bin/uv" ]; then
-    "$VENV/bin/uv" pip install -q --compile-bytecode --python "$PY" -r requirements.txt
+    "$VENV/bin/uv" pip install -q --link-mode=copy --compile-bytecode --python "$PY" -r requirements.txt
     # ros-rosidl-parser pulls in lark-parser 0.12, which installs the same `lark` module as lark 1.3
     # (pinned; 0.12 imports the deprecated sre_parse). uv unpacks in parallel, so make 1.3's files win.
     lark_pin=$(grep -E '^lark==' requirements.txt)
-    "$VENV/bin/uv" pip install -q --compile-bytecode --python "$PY" --reinstall-package lark "$lark_pin"
+    "$VENV/bin/uv" pip install -q --link-mode=copy --compile-bytecode --python "$PY" --reinstall-package lark "$lark_pin"
     "$VENV/bin/uv" pip install -q --python "$PY" --no-deps -e .
   else
     say "uv unavailable: installing with pip"

@@ -141,3 +141,22 @@ def test_the_lark_module_is_lark_1_not_lark_parser() -> None:
     import lark
 
     assert int(lark.__version__.split(".")[0]) >= 1, lark.__version__
+
+
+def test_wheel_cmake_files_name_this_venvs_numpy_and_python_includes() -> None:
+    # scripts/fix_wheel_cmake_paths.py: a stale path (the wheel builder's, or another venv's reached
+    # through an installer cache) would break the next colcon build once that directory is gone
+    import re
+    import sysconfig
+
+    import numpy
+
+    found = 0
+    for path in (REPO / ".venv" / "share").rglob("*.cmake"):
+        text = path.read_text(errors="replace")
+        for entry in re.findall(r'[^";\s]*/site-packages/numpy/_core/include', text):
+            assert entry == numpy.get_include(), (path, entry)
+            found += 1
+        for entry in re.findall(r'[^";\s]*/include/python3\.\d+(?=[";\s])', text):
+            assert entry == sysconfig.get_paths()["include"], (path, entry)
+    assert found > 0
