@@ -80,10 +80,7 @@ class PlayerNode(Node):
 
     def __init__(self) -> None:
         super().__init__("player")
-        values = declare_parameters(self, PARAMS)
-        values["topics"] = tuple(values["topics"])
-        values["wait_for_topics"] = tuple(values["wait_for_topics"])
-        self.config = PlayerConfig(**values)
+        self.config = PlayerConfig(**declare_parameters(self, PARAMS))
         if not self.config.bag_path:
             raise ValueError("parameter 'bag_path' is required")
         self.types, self.messages = load_bag(Path(self.config.bag_path), self.config.topics)

@@ -58,9 +58,7 @@ class RecorderNode(Node):
 
     def __init__(self) -> None:
         super().__init__("recorder")
-        values = declare_parameters(self, PARAMS)
-        values["namespaces"] = tuple(values["namespaces"])
-        self.config = RecorderConfig(**values)
+        self.config = RecorderConfig(**declare_parameters(self, PARAMS))
         if not self.config.bag_path:
             raise ValueError("parameter 'bag_path' is required")
         self.writer = BagWriter(Path(self.config.bag_path))

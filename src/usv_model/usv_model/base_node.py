@@ -72,7 +72,7 @@ def _descriptor(spec: ParamSpec) -> ParameterDescriptor:
 
 
 def declare_parameters(node: Node, specs: Iterable[ParamSpec]) -> dict[str, Any]:
-    """Declare every spec on ``node`` and return ``{name: value}`` (string arrays as lists)."""
+    """Declare every spec on ``node`` and return ``{name: value}`` (string arrays as tuples)."""
     from rclpy.parameter import Parameter
 
     values: dict[str, Any] = {}
@@ -80,7 +80,7 @@ def declare_parameters(node: Node, specs: Iterable[ParamSpec]) -> dict[str, Any]
         if spec.string_array:
             param = node.declare_parameter(spec.name, Parameter.Type.STRING_ARRAY, _descriptor(spec))
             value = param.value
-            values[spec.name] = list(value) if value is not None else list(spec.default)
+            values[spec.name] = tuple(value) if value is not None else tuple(spec.default)
         else:
             values[spec.name] = node.declare_parameter(spec.name, spec.default, _descriptor(spec)).value
     return values

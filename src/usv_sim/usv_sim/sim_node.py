@@ -149,10 +149,7 @@ class SimNode(Node):
 
     def __init__(self) -> None:
         super().__init__("sim")
-        values = declare_parameters(self, PARAMS)
-        values["wait_for_nodes"] = tuple(values["wait_for_nodes"])
-        values["wait_for_subscriptions"] = tuple(values["wait_for_subscriptions"])
-        self.config = SimNodeConfig(**values)
+        self.config = SimNodeConfig(**declare_parameters(self, PARAMS))
         if not self.config.scenario:
             raise ValueError("parameter 'scenario' is required")
         self.scenario = load_scenario(self.config.scenario)
