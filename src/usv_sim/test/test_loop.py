@@ -53,6 +53,35 @@ def test_short_scenario_reaches_its_goal_without_collision():
     assert rows["distance_m"]["max"] <= 200.0
 
 
+ARRIVAL = """\
+schema: usv-scenario/1
+name: arrival
+duration_s: 90.0
+own_ship:
+  id: OV
+  position: {east: 0.0, north: 0.0}
+  course_deg: 90.0
+  speed_mps: 5.0
+  goal: {east: 800.0, north: 0.0, radius_m: 20.0}
+vessels:
+  - {id: TV, position: {east: 0.0, north: 600.0}, course_deg: 0.0, speed_mps: 8.0, behavior: cas,
+     goal: {east: 0.0, north: 800.0, radius_m: 20.0}}
+disturbance: paper
+seed: 2
+"""
+
+
+def test_a_cooperative_vessel_keeps_station_at_its_goal_under_the_disturbance():
+    """Once arrived it is at rest where it arrived (uncontrolled, the eq. 27 yaw moment would circle it)."""
+    log = run_scenario(parse_scenario(ARRIVAL, "arrival.yaml"))
+    arrived = log.goal_reached_by["TV"]
+    assert arrived is not None and arrived < 40.0
+    tv = log.vessels["TV"]
+    k = round(arrived / 0.1)
+    assert (tv.states[k:, 0] == tv.states[k, 0]).all() and (tv.states[k:, 1] == tv.states[k, 1]).all()
+    assert (tv.speed[k + 1:] == 0.0).all() and log.t[-1] > arrived + 40.0
+
+
 def test_ais_reports_reach_the_cas_as_dead_reckoned_tracks():
     log = run_scenario(parse_scenario(SHORT, "short.yaml"))
     reports = [r for _k, batch in log.reports for r in batch if r.id == "DO1"]

@@ -6,8 +6,8 @@ Each control interval (1 s, Table 2) every pod-driven vessel still under way dec
 (reports dead-reckoned to the control instant) and the static obstacles; the command is applied at that
 instant (the paper's zero-latency assumption) and held while the world advances in 0.1 s steps, whose
 reports feed the trackers. The run ends when the own ship is inside its goal radius or at ``duration_s``.
-A cooperative vessel that reaches its goal stops deciding and holds a straight course at its last
-thruster speed. The order of an instant is :mod:`usv_sim.stepping`'s, which the sim node follows too.
+A cooperative vessel that reaches its goal stops deciding and keeps station there, at rest. The order
+of an instant is :mod:`usv_sim.stepping`'s, which the sim node follows too.
 """
 from __future__ import annotations
 

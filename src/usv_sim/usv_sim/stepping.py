@@ -5,8 +5,8 @@ place says what happens at each 0.1 s instant, so the two cannot drift apart.
 At each instant, in this order:
 
 1. goal checks: a pod-driven vessel inside its goal radius has arrived at this instant; a cooperative
-   vessel that arrives stops deciding and holds a straight course at its last thruster speed
-   (:meth:`RunClock.arrivals`);
+   vessel that arrives stops deciding and keeps station where it arrived, at rest
+   (:meth:`RunClock.arrivals`, :meth:`usv_sim.vessels.PodVessel.keep_station`);
 2. end checks: the run ends when the own ship has arrived or the next step would pass ``duration_s``
    (:meth:`RunClock.end_reason`);
 3. decisions: every pod-driven vessel on its control-interval grid (:meth:`RunClock.on_grid`) that is
@@ -148,15 +148,14 @@ class RunClock:
         return self.world.t
 
     def arrivals(self) -> list[str]:
-        """Step 1: the vessels that reached their goal at this instant (cooperative ones stop deciding)."""
+        """Step 1: the vessels that reached their goal at this instant (cooperative ones keep station)."""
         arrived = []
         for vessel in self.world.pod_vessels():
             if self.goal_by[vessel.id] is None and vessel.in_goal():
                 self.goal_by[vessel.id] = self.t
                 arrived.append(vessel.id)
                 if vessel.id != self.own_id:
-                    vessel.finished = True
-                    vessel.apply_command(0.0, vessel.n_cmd)
+                    vessel.keep_station()
         return arrived
 
     def end_reason(self) -> str | None:

@@ -58,9 +58,21 @@ class PodVessel:
         self.delta_cmd = float(delta_cmd)
         self.n_cmd = float(n_cmd)
 
+    def keep_station(self) -> None:
+        """
+        Arrived (a cooperative vessel at its goal): stop deciding and keep station here, at rest, for
+        the rest of the run: under the disturbance's forces an uncontrolled boat would drift or circle
+        (the eq. 27 yaw moment turns it with delta = 0), and a boat at her destination holds station.
+        """
+        self.finished = True
+        self.delta_cmd = self.n_cmd = 0.0
+        for k in (dyn.U, dyn.V, dyn.R, dyn.DELTA, dyn.DELTA_DOT, dyn.DELTA_R, dyn.N):
+            self.state[k] = 0.0
+
     def step(self, t: float, h: float) -> None:
-        """Advance by one integration step ``h`` [s] from time ``t`` [s]."""
-        self.state = self.model.step(self.state, self.delta_cmd, self.n_cmd, t, h)
+        """Advance by one integration step ``h`` [s] from time ``t`` [s] (nothing once keeping station)."""
+        if not self.finished:
+            self.state = self.model.step(self.state, self.delta_cmd, self.n_cmd, t, h)
 
     @property
     def position(self) -> tuple[float, float]:
