@@ -102,9 +102,10 @@ class SimNodeConfig:
         "Wall time to wait for the graph before giving up",
         's', minimum=0.0, maximum=3600.0)
     settle_s: float = param(
-        2.0,
-        "Wall time to wait after the graph is complete, for latched topics to reach late "
-        "subscribers and every writer to match the recorder",
+        4.0,
+        "Wall time to wait after the graph is complete (in the sim's view), for the other nodes to "
+        "match each other, latched topics to reach late subscribers and every writer to match the "
+        "recorder: longer than one 3 s heartbeat period of Fast DDS, which repairs a lost discovery message",
         's', minimum=0.0, maximum=60.0)
     wait_for_nodes: tuple[str, ...] = param(
         (),
