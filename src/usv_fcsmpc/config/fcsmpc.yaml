@@ -27,6 +27,7 @@
     steady_after_s: 14.0  # Seamanlike: stage 1 ends this long after the decision, when the released hull has steadied (a multiple of safety_sample_s) [s]
     cpa_horizon_s: 120.0  # Seamanlike: stage 2 continues the steady course to this time; each candidate's CPA with every target is taken over both stages [s]
     passing_distance_m: 100.0  # Seamanlike: the clearance kept from every vessel at the CPA (14 hull lengths) [m]
+    passing_buffer_m: 10.0  # Seamanlike: the steep part of the CPA cost starts this far beyond passing_distance_m (for the sailed track's departure from the predicted one) [m]
     cpa_margin_m: 50.0  # Seamanlike: the CPA cost falls to 0 at passing_distance_m + this (saturating) [m]
     static_clearance_m: 40.0  # Seamanlike: clearance from static obstacles beyond which the static track costs nothing [m]
     static_lookahead_s: 20.0  # Seamanlike: the static track is max(safety_lookahead_m, speed x this) long [s]

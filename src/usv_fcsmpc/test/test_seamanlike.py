@@ -16,9 +16,8 @@ from usv_fcsmpc.controller import FcsMpc
 from usv_fcsmpc.errors import ConfigError
 from usv_fcsmpc.seamanlike import (
     SeamanlikeMemory,
-    goal_on_track,
     release_hold_s,
-    reversal_rules,
+    static_track_and_goal,
     target_geometry,
     update_memory,
 )
@@ -89,11 +88,13 @@ def test_pruned_cpa_is_exact_below_the_cap():
 
 
 def test_a_reversal_is_allowed_once_per_hold():
-    values = np.array([-1.0, 0.0, 1.0])
-    reverses, allowed = reversal_rules(values, 0.0, last_dir=1, last_reversal_t=95.0, t=100.0, hold_s=10.0)
-    assert reverses.tolist() == [True, False, False] and allowed.tolist() == [False, True, True]
-    _, allowed = reversal_rules(values, 0.0, last_dir=1, last_reversal_t=90.0, t=100.0, hold_s=10.0)
-    assert allowed.all()
+    from usv_fcsmpc.seamanlike_kernels import reversal_allowed, reverses
+
+    values = (-1.0, 0.0, 1.0)
+    assert [reverses(v, 0.0, 1) for v in values] == [True, False, False]
+    assert [reversal_allowed(v, 0.0, 1, 95.0, 100.0, 10.0) for v in values] == [False, True, True]
+    assert all(reversal_allowed(v, 0.0, 1, 90.0, 100.0, 10.0) for v in values)
+    assert not any(reverses(v, 0.0, 0) for v in values)  # no direction yet: nothing reverses
 
 
 def test_stage_1_holds_a_harder_command_until_its_release_may_reverse():
@@ -109,9 +110,25 @@ def test_stage_1_holds_a_harder_command_until_its_release_may_reverse():
 def test_goal_on_the_track_is_seen_on_stage_2():
     px = np.array([[0.0, 5.0, 10.0], [0.0, 5.0, 10.0]])
     py = np.zeros((2, 3))
-    on = goal_on_track(px, py, np.array([0.0, 0.2]), np.array([10.0, 10.0]), 100.0, (500.0, 10.0), 20.0)
+    _, _, on = static_track_and_goal(px, py, np.array([0.0, 0.2]), np.array([10.0, 10.0]), 0.0, 100.0,
+                                     (500.0, 10.0), 20.0)
     assert on.tolist() == [True, False]
-    assert not goal_on_track(px, py, np.zeros(2), np.ones(2), 10.0, (5000.0, 0.0), 20.0).any()
+    _, _, on = static_track_and_goal(px, py, np.zeros(2), np.ones(2), 0.0, 10.0, (5000.0, 0.0), 20.0)
+    assert not on.any()
+    _, _, on = static_track_and_goal(px, py, np.zeros(2), np.zeros(2), 0.0, 10.0, (6.0, 15.0), 15.5)
+    assert on.tolist() == [True, True]  # on stage 1: 15 m abeam of the sample at 5 m
+
+
+def test_static_track_is_one_length_for_every_candidate():
+    # stage 1 of 10 m (straight) and of 20 m (a dog-leg); the track is 50 m long in all
+    px = np.array([[0.0, 5.0, 10.0], [0.0, 10.0, 10.0]])
+    py = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 10.0]])
+    ray_x, ray_y, _ = static_track_and_goal(px, py, np.array([0.0, math.pi / 2.0]), np.ones(2), 50.0, 0.0,
+                                            (1e4, 0.0), 1.0)
+    assert ray_x.tolist() == pytest.approx([50.0, 10.0])
+    assert ray_y.tolist() == pytest.approx([0.0, 40.0])
+    ray_x, _, _ = static_track_and_goal(px, py, np.zeros(2), np.ones(2), 5.0, 0.0, (1e4, 0.0), 1.0)
+    assert ray_x.tolist() == pytest.approx([10.0, 10.0])  # stage 1 is longer: no ray
 
 
 def test_stand_on_is_released_at_the_documented_tcpa_when_the_give_way_does_not_act():
@@ -128,6 +145,36 @@ def test_stand_on_is_released_at_the_documented_tcpa_when_the_give_way_does_not_
     passed = Encounter("TV", Situation.SF, Role.NONE, False, 400.0, -5.0, 400.0, 200.0 * DEG)
     update_memory(memory, 2.0, own, [tv], [passed], (3000.0, 0.0), CFG)
     assert "TV" not in memory.targets  # past and clear: forgotten
+
+
+def test_a_duty_to_give_way_releases_a_stand_on_obligation_to_another_target():
+    """In company: keeping out of the way of TV2 (from starboard) comes before standing on for TV1."""
+    memory = SeamanlikeMemory()
+    own = VesselState(0.0, 0.0, 0.0, 10.0, 3.51, "OV")
+    tv1 = VesselState(1000.0, -1000.0, 90.0 * DEG, 10.0, 3.51, "TV1")  # from port, stand on
+    tv2 = VesselState(1000.0, 1000.0, 270.0 * DEG, 10.0, 3.51, "TV2")  # from starboard, give way
+    stand = Encounter("TV1", Situation.LCS, Role.STAND_ON, True, 0.0, 100.0, 1414.0, 315.0 * DEG)
+    update_memory(memory, 0.0, own, [tv1, tv2], [stand], (3000.0, 0.0), CFG)
+    assert not memory.targets["TV1"].released  # alone: stand on
+    give = Encounter("TV2", Situation.RCS, Role.GIVE_WAY, True, 0.0, 100.0, 1414.0, 45.0 * DEG)
+    update_memory(memory, 1.0, own, [tv1, tv2], [stand, give], (3000.0, 0.0), CFG)
+    assert memory.targets["TV2"].must_act
+    assert memory.targets["TV1"].released and not memory.targets["TV1"].extremis
+
+
+def test_the_give_way_vessel_must_act_for_any_pass_inside_dcpa_max():
+    """A 212 m pass is a risk of collision by eq. (13) (DCPA_max 300 m): a readily apparent alteration is due,
+    although the CPA cost alone (nothing beyond 150 m) would let it be."""
+    memory = SeamanlikeMemory()
+    own = VesselState(0.0, 0.0, 0.0, 10.0, 3.51, "OV")
+    tv = VesselState(1000.0, 1300.0, 270.0 * DEG, 10.0, 3.51, "TV")  # CPA 212 m (centres) at t = 115 s
+    enc = Encounter("TV", Situation.RCS, Role.GIVE_WAY, True, 212.0, 115.0, 1640.0, 52.4 * DEG)
+    update_memory(memory, 0.0, own, [tv], [enc], (3000.0, 0.0), CFG)
+    assert memory.targets["TV"].must_act
+    far = VesselState(1000.0, 1500.0, 270.0 * DEG, 10.0, 3.51, "TV")  # CPA 354 m: no risk, no duty
+    memory = SeamanlikeMemory()
+    update_memory(memory, 0.0, own, [far], [enc], (3000.0, 0.0), CFG)
+    assert not memory.targets["TV"].must_act
 
 
 def test_mode_is_checked_and_paper_is_a_scenario_key():
@@ -160,3 +207,126 @@ def test_paper_mode_chain_decides_the_same_with_the_wide_or_the_table_2_colregs_
         for _ in range(10):
             s = model.step(s, da.delta_cmd, da.n_cmd, t, 0.1)
     assert wide_first is not None and turned  # eq. (20) made both turn to starboard, at the same instants
+
+
+def _numpy_cost(inp, t, goal, target_ids, geometry, memory, cfg, cruise_n, m11, d11):
+    """The seamanlike cost as numpy array expressions (how it was written before the compiled kernel)."""
+    from usv_fcsmpc.quality import wrap_pi
+    from usv_fcsmpc.seamanlike import (
+        APPARENT_MARGIN_FRAC,
+        APPARENT_MARGIN_RAD,
+        PORT_TOLERANCE_RAD,
+        ROUTE_DEADBAND_RAD,
+        SIDE_DEADBAND_M,
+    )
+    c = inp.end_x.shape[0]
+    nav = np.arctan2(goal[1] - inp.end_y, goal[0] - inp.end_x)
+    theta = wrap_pi(inp.end_course - nav)
+    off = np.where(inp.goal_on_track, 0.0, np.maximum(np.abs(theta) - ROUTE_DEADBAND_RAD, 0.0))
+    route = (cfg.route_weight * (off / (0.5 * math.pi)) ** 2
+             * np.where(theta < 0.0, cfg.port_offset_factor, 1.0))
+    ratio = inp.n / cruise_n
+    speed = cfg.speed_weight * (np.maximum(0.0, 1.0 - ratio) + np.maximum(0.0, ratio - 1.0))
+    track = np.minimum(inp.static_clearance, inp.ray_clearance)
+    safety = cfg.static_weight * np.maximum(0.0, 1.0 - track / cfg.static_clearance_m) ** 2
+    colregs = np.zeros(c)
+    d_p = cfg.passing_distance_m
+    d_c = d_p + cfg.cpa_margin_m
+    clear = geometry.clearance
+    cpa_costs = cfg.cpa_weight * np.maximum(0.0, 1.0 - clear / d_c) + cfg.close_weight * np.maximum(
+        0.0, 1.0 - clear / (d_p + cfg.passing_buffer_m))
+    remembered = np.array([tid in memory.targets for tid in target_ids], dtype=bool)
+    if cpa_costs.size:
+        safety = safety + cpa_costs[:, ~remembered].sum(axis=1)
+    for k in np.flatnonzero(remembered).tolist():
+        m = memory.targets[target_ids[k]]
+        d = clear[:, k]
+        dchi = wrap_pi(inp.end_course - m.course0)
+        dv = inp.end_speed - m.speed0
+        if m.role == Role.STAND_ON and not m.released:
+            colregs = colregs + cfg.stand_on_weight * ((dchi / cfg.stand_on_course_rad) ** 2 + (
+                dv / (cfg.stand_on_speed_frac * max(m.speed0, 0.5))) ** 2)
+            continue
+        safety = safety + cpa_costs[:, k]
+        if m.extremis:
+            continue
+        port = np.zeros(c) if m.port_ref is None else np.clip(
+            (-wrap_pi(inp.end_course - m.port_ref) - PORT_TOLERANCE_RAD) / cfg.readily_apparent_course_rad,
+            0.0, 1.0)
+        if m.situation == Situation.HO:
+            starboard_pass = np.clip(0.5 + geometry.lateral[:, k] / d_p, 0.0, 1.0) * np.clip(2.0 - d / d_c,
+                                                                                           0.0, 1.0)
+            colregs = colregs + cfg.colregs_weight * (starboard_pass + port)
+        elif m.situation == Situation.RCS:
+            ahead = np.clip(1.0 - geometry.ahead[:, k] / (2.0 * d_c), 0.0, 1.0)
+            colregs = colregs + cfg.colregs_weight * (ahead + port)
+        elif m.situation == Situation.LCS:
+            colregs = colregs + cfg.colregs_weight * port
+        if m.must_act and not m.apparent_done:
+            course_end = cfg.readily_apparent_course_rad + APPARENT_MARGIN_RAD
+            na_course = np.maximum(0.0, 1.0 - (dchi / course_end) ** 2)
+            slowed = np.maximum(0.0, -dv) / max(m.speed0, 0.5)
+            slowing_end = cfg.readily_apparent_speed_frac + APPARENT_MARGIN_FRAC
+            na_speed = np.maximum(0.0, 1.0 - (slowed / slowing_end) ** 2)
+            na = na_course if m.situation == Situation.HO else np.minimum(na_course, na_speed)
+            colregs = colregs + cfg.apparent_weight * na
+        if m.side != 0:
+            lateral = geometry.lateral[:, k]
+            side = np.where(np.abs(lateral) > SIDE_DEADBAND_M, np.sign(lateral), 0.0)
+            colregs = colregs + cfg.transition_weight * ((side != 0.0) & (side != m.side) & (d < d_c))
+    dt = cfg.control_interval_s
+    actuator = (cfg.change_weight * np.abs(inp.delta - inp.delta0) / (cfg.delta_rate_radps * dt)
+                + cfg.n_change_weight * np.abs(inp.n - inp.n0) / (cfg.n_rate_rps2 * dt))
+    cost = route + speed + safety + colregs + actuator
+    d_stop = m11 * inp.end_speed / (2.0 * d11)
+    eliminated = (d_stop > inp.stage1_clearance) | (inp.stage1_clearance <= 0.0)
+    if not memory.emergency:
+        actuators = ((inp.delta, inp.delta0, memory.delta_dir, memory.delta_reversal_t),
+                     (inp.n, inp.n0, memory.n_dir, memory.n_reversal_t))
+        for values, value0, last_dir, last_t in actuators:
+            step = np.sign(values - value0)
+            reverses = (step != 0.0) & (last_dir != 0) & (step != last_dir)
+            eliminated = eliminated | ~(~reverses | (t - last_t >= cfg.reversal_hold_s))
+    quality = np.where(eliminated, 0.0, 1.0 / (1.0 + cost))
+    return route, safety, colregs, actuator, speed, d_stop, eliminated, quality, cost
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_compiled_cost_is_bitwise_the_numpy_formulation(seed):
+    """Every term, every memory state (none, stood on, released, extremis, each situation, sides)."""
+    from usv_fcsmpc.seamanlike import SeamanlikeInputs, TargetGeometry, TargetMemory, score_seamanlike
+
+    rng = np.random.default_rng(seed)
+    c, nt = 99, 12
+    u = rng.uniform
+    inp = SeamanlikeInputs(u(-500, 500, c), u(-500, 500, c), u(-4, 4, c), u(0, 11, c), u(-0.5, 0.5, c),
+                           u(0, 60, c), u(0.1, 0.3), u(0, 60), u(-20, 200, c), u(-20, 200, c), u(-5, 150, c),
+                           rng.random(c) < 0.2)
+    ahead = u(-50, 700, (c, nt))
+    ahead[rng.random((c, nt)) < 0.3] = math.inf
+    geo = TargetGeometry(u(-10, 400, (c, nt)), u(0, 120, (c, nt)), u(-250, 250, (c, nt)), ahead,
+                         u(-10, 400, (c, nt)))
+    ids = [f"t{k}" for k in range(nt)]
+    memory = SeamanlikeMemory(delta_dir=int(rng.integers(-1, 2)), delta_reversal_t=float(u(-20, 10)),
+                              n_dir=int(rng.integers(-1, 2)), n_reversal_t=float(u(-20, 10)),
+                              emergency=bool(seed % 3 == 2))
+    situations = [Situation.HO, Situation.RCS, Situation.LCS, Situation.OT, Situation.SF]
+    for k in range(nt):
+        if k % 4 == 3:
+            continue  # not remembered
+        memory.targets[ids[k]] = TargetMemory(
+            situation=situations[int(rng.integers(0, 5))], role=Role(int(rng.integers(0, 3))), onset_t=0.0,
+            course0=float(u(-4, 4)), speed0=float(u(0, 12)),
+            port_ref=None if rng.random() < 0.3 else float(u(-4, 4)),
+            must_act=bool(rng.random() < 0.6), apparent_done=bool(rng.random() < 0.3),
+            released=bool(rng.random() < 0.4), extremis=bool(rng.random() < 0.2),
+            side=int(rng.integers(-1, 2)))
+    goal, t, cruise_n = (float(u(-900, 900)), float(u(-900, 900))), 5.0, 40.0
+    scores, cost = score_seamanlike(inp, t, goal, ids, geo, memory, CFG, cruise_n, 120.0, 30.0)
+    want = _numpy_cost(inp, t, goal, ids, geo, memory, CFG, cruise_n, 120.0, 30.0)
+    got = (scores.attainability, scores.safety, scores.compliance, scores.stability, scores.rapidity,
+           scores.stop_distance, scores.eliminated, scores.quality, cost)
+    names = ("route", "safety", "colregs", "actuator", "speed", "d_stop", "eliminated", "quality", "cost")
+    for name, a, b in zip(names, got, want, strict=True):
+        np.testing.assert_array_equal(a, b, err_msg=name)
+    assert scores.compliance.max() > 0.0 and scores.eliminated.any() and not scores.eliminated.all()

@@ -104,6 +104,10 @@ class FcsMpcConfig:
         Seamanlike: the clearance (centre distance minus both radii) the own ship keeps from every vessel
         at the CPA [m] (100 m = 14 hull lengths of the 7.02 m USV, 5 s at a 20 m/s head-on closing
         speed; > 0). Inside it the CPA cost rises steeply.
+    passing_buffer_m : float
+        Seamanlike: the steep part of the CPA cost starts this far beyond passing_distance_m, so that the
+        track sailed, which departs a little from the one predicted, still keeps the passing distance [m]
+        (10; >= 0).
     cpa_margin_m : float
         Seamanlike: the CPA cost falls linearly to 0 at passing_distance_m + this and stays 0 beyond
         (saturating, after MOOS-IvP's CPA utility: no reward for passing farther) [m] (50; >= 0).
@@ -133,8 +137,9 @@ class FcsMpcConfig:
         Seamanlike: weight of the saturating CPA cost per target (linear between passing_distance_m +
         cpa_margin_m and 0 m of clearance) (4.0; >= 0).
     close_weight : float
-        Seamanlike: weight of the extra cost ((d_p - d) / d_p)^2 of a CPA clearance d below the
-        passing distance d_p (20.0; >= 0).
+        Seamanlike: weight of the extra cost 1 - d / (d_p + passing_buffer_m) of a CPA clearance d
+        inside the passing distance d_p and its buffer (20.0; >= 0): linear, so that every metre given
+        up inside it costs the same.
     static_weight : float
         Seamanlike: weight of the static-obstacle cost ((d_s - c) / d_s)^2 of the static track's
         clearance c below static_clearance_m = d_s (30.0; >= 0; above the CPA costs: running aground is
@@ -240,6 +245,9 @@ class FcsMpcConfig:
     passing_distance_m: float = param(100.0, "Seamanlike: the clearance kept from every vessel at the CPA "
                                       "(14 hull lengths)", "m", minimum=0.0, exclusive_minimum=True,
                                       maximum=1e4, live=True)
+    passing_buffer_m: float = param(10.0, "Seamanlike: the steep part of the CPA cost starts this far beyond "
+                                    "passing_distance_m (for the sailed track's departure from the "
+                                    "predicted one)", "m", minimum=0.0, maximum=1e4, live=True)
     cpa_margin_m: float = param(50.0, "Seamanlike: the CPA cost falls to 0 at passing_distance_m + this "
                                 "(saturating)", "m", minimum=0.0, maximum=1e4, live=True)
     static_clearance_m: float = param(40.0, "Seamanlike: clearance from static obstacles beyond which the "

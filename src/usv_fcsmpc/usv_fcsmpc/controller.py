@@ -142,11 +142,12 @@ from .safety import path_clearances
 from .seamanlike import (
     SeamanlikeInputs,
     SeamanlikeMemory,
-    goal_on_track,
+    cost_coefficients,
     release_hold_s,
     relevance_cap_m,
     remember_choice,
     score_seamanlike,
+    static_track_and_goal,
     target_geometry,
     update_memory,
 )
@@ -235,15 +236,20 @@ def _finite_float(value: object, what: str) -> float:
 
 #: Stand-in for an infinite score or position of a diverged prediction (absurd inputs only).
 _BIG = 1e300
+#: No targets, for the static-only clearance of :func:`usv_fcsmpc.safety.path_clearances`.
+_NO_TARGETS = np.empty((0, 5))
+#: The real-valued fields of :class:`Scores`.
+_SCORE_VALUES = tuple(f.name for f in dataclasses.fields(Scores) if f.name != "eliminated")
 
 
 def _finite_scores(scores: Scores, ok: np.ndarray) -> Scores:
     """Eliminate candidates whose prediction diverged (``~ok``) and replace non-finite values."""
-    if ok.all() and all(np.isfinite(getattr(scores, f.name)).all() for f in dataclasses.fields(Scores)
-                        if f.name != "eliminated"):
+    # one sum is finite only when every value is (an overflowing sum of finite ones takes the long way)
+    total = float(np.concatenate([getattr(scores, name) for name in _SCORE_VALUES]).sum())
+    if ok.all() and math.isfinite(total):
         return scores
-    fixed = {f.name: np.nan_to_num(getattr(scores, f.name), nan=0.0, posinf=_BIG, neginf=-_BIG)
-             for f in dataclasses.fields(Scores) if f.name != "eliminated"}
+    fixed = {name: np.nan_to_num(getattr(scores, name), nan=0.0, posinf=_BIG, neginf=-_BIG)
+             for name in _SCORE_VALUES}
     eliminated = scores.eliminated | ~ok
     fixed["quality"] = np.where(eliminated, 0.0, fixed["quality"])
     return Scores(eliminated=eliminated, **fixed)
@@ -286,6 +292,8 @@ class FcsMpc:
         self._packed_key: tuple[Obstacle, ...] | None = None
         self._packed: PackedObstacles = pack_obstacles(())
         self.memory = SeamanlikeMemory()
+        self._coef_config: FcsMpcConfig | None = None  # the config self._coef was made from
+        self._coef = np.empty(0)
         self._paper_tracker: EncounterTracker | None = None
         top = steady_surge_speed(self.config.n_max_rps, self.model_params)
         self.cruise_speed_mps = self.config.cruise_speed_mps or top
@@ -539,23 +547,27 @@ class FcsMpc:
         track = max(cfg.safety_lookahead_m, float(np.hypot(s[U], s[V])) * cfg.static_lookahead_s)
         packed = self._pack(obstacles)
         px, py = np.ascontiguousarray(pos[:, :, 0]), np.ascontiguousarray(pos[:, :, 1])
-        ray = np.maximum(track - np.sum(np.hypot(np.diff(px, axis=1), np.diff(py, axis=1)), axis=1), 0.0)
+        tail = cfg.cpa_horizon_s - cfg.steady_stride * cfg.safety_sample_s
+        ray_x, ray_y, on_track = static_track_and_goal(px, py, course, speed, track, tail, goal,
+                                                       cfg.goal_radius_m)
         static = np.empty(px.shape[0])
         ray_clear = np.empty(px.shape[0])
-        path_clearances(px, py, cfg.safety_sample_s, packed.circles, np.empty((0, 5)), packed.poly_xy,
-                        packed.poly_start, packed.poly_bound, cfg.own_radius_m, cfg.distance_range_m,
-                        px[:, -1] + ray * np.cos(course), py[:, -1] + ray * np.sin(course), static, ray_clear)
+        path_clearances(px, py, cfg.safety_sample_s, packed.circles, _NO_TARGETS, packed.poly_xy,
+                        packed.poly_start, packed.poly_bound, cfg.own_radius_m, cfg.distance_range_m, ray_x,
+                        ray_y, static, ray_clear)
         geo = target_geometry(px, py, cfg.safety_sample_s, course, speed,
                               pack_targets(targets, cfg.own_radius_m), cfg.cpa_horizon_s,
                               cfg.prediction_time_s, relevance_cap_m(cfg))
         stage1 = np.minimum(static, geo.near.min(axis=1)) if targets else static
-        tail = cfg.cpa_horizon_s - cfg.steady_stride * cfg.safety_sample_s
-        on_track = goal_on_track(px, py, course, speed, tail, goal, cfg.goal_radius_m)
         inp = SeamanlikeInputs(px[:, -1], py[:, -1], course, speed, delta, n, delta0, n0, static, ray_clear,
                                stage1, on_track)
+        if self._coef_config is not cfg:
+            self._coef, self._coef_config = cost_coefficients(cfg), cfg
         scores, cost = score_seamanlike(inp, t, goal, [tv.id for tv in targets], geo, self.memory, cfg,
-                                        self.cruise_n_rps, self.model_params.m11, self.model_params.d11)
-        return _finite_scores(scores, ok), geo.lateral, stage1, np.nan_to_num(cost, nan=_BIG, posinf=_BIG)
+                                        self.cruise_n_rps, self.model_params.m11, self.model_params.d11,
+                                        self._coef)
+        finite_cost = cost if np.isfinite(cost).all() else np.nan_to_num(cost, nan=_BIG, posinf=_BIG)
+        return _finite_scores(scores, ok), geo.lateral, stage1, finite_cost
 
     def _stand_on_ids(self, encounters: tuple[Encounter, ...]) -> set[str]:
         """Targets the own ship stands on for (Rule 17(a)(i)) and that are not yet in extremis."""

@@ -24,8 +24,9 @@ Cost J_i, minimised over the surviving candidates (every term a penalty, none a 
       offset P (the speed reached, which grows with n^2, would give a boat at rest almost no reason to
       start; following a slow vessel at half the thruster speed costs as much as a close pass);
     * CPA, per target not stood on: ``cpa_weight`` max(0, 1 - d / (d_p + margin)) + ``close_weight``
-      max(0, 1 - d / d_p)^2 of the CPA clearance d (saturating, after MOOS-IvP's CPA utility: passing
-      farther than d_p + margin buys nothing, so slowing down buys nothing either);
+      max(0, 1 - d / (d_p + buffer)) of the CPA clearance d (saturating, after MOOS-IvP's CPA utility:
+      passing farther than d_p + margin buys nothing, so slowing down buys nothing either; the buffer,
+      ``passing_buffer_m``, allows for the sailed track's departure from the predicted one);
     * static: ``static_weight`` max(0, 1 - c / d_s)^2 of the clearance c of the static track: stage 1
       and then the steady course, ``max(safety_lookahead_m, V static_lookahead_s)`` long in all for
       every candidate (so that a slower candidate does not look safer for getting less far);
@@ -39,7 +40,9 @@ Cost J_i, minimised over the surviving candidates (every term a penalty, none a 
       alteration: ``apparent_weight`` min(1 - (dchi / 35 deg)^2, 1 - (dV / 0.5 V0)^2), both floored at 0
       (only the course in a head-on; Rule 8(b); PSB-MPC's readily-apparent thresholds, Tengesdal et
       al.; the NTNU evaluator's P_na); "must act": the CPA of the course and speed at the onset,
-      continued from the present position, is below d_p + margin;
+      continued from the present position, is below eq. (13)'s DCPA_max (``dcpa_max_m``, 300 m): a
+      risk of collision by the COLREGs layer's own measure asks for action, even where the cost alone
+      would let a 150-300 m pass be;
     * stand-on, until released: ``stand_on_weight`` ((dchi / 5 deg)^2 + (dV / 0.1 V0)^2), peaked at the
       course and speed at the onset (MOOS-IvP BHV_AvdColregsV22's stand-on utility; PSB-MPC's stand-on
       penalty); the target's CPA cost is left out meanwhile. Released under Rule 17(a)(ii) once
@@ -61,9 +64,10 @@ Survivors
 Memory (:class:`SeamanlikeMemory`)
     Per target: the situation and role at its first risky assessment by the COLREGs layer, the own
     course and speed then (the onset) and whether that course was on the route, whether the own ship
-    had to act and whether a readily apparent alteration was made, the stand-on releases, and the side
-    chosen. Kept until the target is past and clear (TCPA <= 0 with a clearance of d_p + margin) or no
-    longer reported, whatever the COLREGs layer's risk flag does meanwhile. Per actuator: the direction
+    had to act and whether a readily apparent alteration was made, the stand-on releases (also while
+    the own ship must give way to another target: that duty comes first), and the side chosen. Kept
+    until the target is past and clear (TCPA <= 0 with a clearance of d_p + margin) or no longer
+    reported, whatever the COLREGs layer's risk flag does meanwhile. Per actuator: the direction
     of the last command change and the time of the last reversal. A decision at a time not after the
     previous one starts afresh.
 Sub-scores in the Decision (and usv_msgs/CasStatus)
@@ -81,9 +85,10 @@ import numpy as np
 
 from usv_core.types import Encounter, Role, Situation, VesselState
 
+from . import seamanlike_kernels as kern
 from .config import FcsMpcConfig
 from .quality import Scores, wrap_pi
-from .seamanlike_kernels import candidate_target_cpa
+from .seamanlike_kernels import candidate_target_cpa, track_ends
 
 #: Course changes of the own ship smaller than this are route keeping, not an alteration to port [rad].
 PORT_TOLERANCE_RAD = math.radians(2.0)
@@ -98,6 +103,9 @@ ROUTE_DEADBAND_RAD = math.radians(4.0)
 #: The readily-apparent penalty vanishes this far beyond the threshold, so that the alteration the cost
 #: settles on clears the threshold instead of stopping just short of it [rad].
 APPARENT_MARGIN_RAD = math.radians(5.0)
+#: The same for a speed reduction (a fraction of the onset speed): the speed reached and the one an
+#: evaluator measures from its own reference differ by a few per cent.
+APPARENT_MARGIN_FRAC = 0.1
 
 
 @dataclass
@@ -168,17 +176,12 @@ def target_geometry(px: np.ndarray, py: np.ndarray, ts: float, end_course: np.nd
     c, nt = px.shape[0], targets.shape[0]
     clear = np.empty((c, nt))
     t_cpa = np.empty((c, nt))
-    rx = np.empty((c, nt))
-    ry = np.empty((c, nt))
+    lateral = np.empty((c, nt))
     ahead = np.empty((c, nt))
     near_clear = np.empty((c, nt))
     if nt:
-        cos_c, sin_c = np.cos(end_course), np.sin(end_course)
-        candidate_target_cpa(px, py, ts, end_speed * cos_c, end_speed * sin_c, targets, horizon, near, cap,
-                             clear, t_cpa, rx, ry, ahead, near_clear)
-        lateral = -rx * sin_c[:, None] + ry * cos_c[:, None]
-    else:
-        lateral = np.empty((c, 0))
+        candidate_target_cpa(px, py, ts, end_course, end_speed, targets, horizon, near, cap, clear, t_cpa,
+                             lateral, ahead, near_clear)
     return TargetGeometry(clear, t_cpa, lateral, ahead, near_clear)
 
 
@@ -219,6 +222,7 @@ def update_memory(memory: SeamanlikeMemory, t: float, own: VesselState, targets:
     by_id = {e.target_id: e for e in encounters}
     present = {tv.id: tv for tv in targets}
     clear_d = config.passing_distance_m + config.cpa_margin_m
+    risk_d = config.dcpa_max_m - config.own_radius_m  # eq. (13)'s DCPA_max, as a clearance (TV radius aside)
     for tid in list(memory.targets):
         e = by_id.get(tid)
         if tid not in present or e is None:
@@ -252,27 +256,22 @@ def update_memory(memory: SeamanlikeMemory, t: float, own: VesselState, targets:
         if (_gives_way(m) or (m.released and not m.extremis)) and not m.apparent_done:
             onset_cpa = straight_cpa_clearance((own.x, own.y), m.course0, m.speed0, tv, radius,
                                                config.cpa_horizon_s)
-            m.must_act = m.must_act or onset_cpa < clear_d
+            m.must_act = m.must_act or onset_cpa < risk_d
             if m.must_act:
                 dchi = abs(float(wrap_pi(own.course - m.course0)))
                 slowed = 1.0 - own.speed / max(m.speed0, 0.5)
-                if dchi >= config.readily_apparent_course_rad or slowed >= config.readily_apparent_speed_frac:
+                if dchi >= config.readily_apparent_course_rad or \
+                        slowed >= config.readily_apparent_speed_frac + 0.5 * APPARENT_MARGIN_FRAC:
                     m.apparent_done = True
-                elif onset_cpa >= clear_d and dchi < PORT_TOLERANCE_RAD and slowed < 0.1:
+                elif onset_cpa >= risk_d and dchi < PORT_TOLERANCE_RAD and slowed < 0.1:
                     m.must_act = False  # the need went away before the own ship did anything
-
-
-def reversal_rules(values: np.ndarray, value0: float, last_dir: int, last_reversal_t: float, t: float,
-                   hold_s: float) -> tuple[np.ndarray, np.ndarray]:
-    """
-    Which candidate commands reverse the direction the command last moved in, and whether that is
-    allowed: not within ``hold_s`` of the last reversal (at most one reversal per ``hold_s``).
-
-    Returns ``(reverses, allowed)``, boolean arrays shaped like ``values``.
-    """
-    step = np.sign(values - value0)
-    reverses = (step != 0.0) & (last_dir != 0) & (step != last_dir)
-    return reverses, ~reverses | (t - last_reversal_t >= hold_s)
+    # in company, the duty to keep out of the way of one vessel comes before standing on for another:
+    # a stand-on obligation is released (as under Rule 17(a)(ii), never to port for a vessel on the
+    # port side) while the own ship must give way to someone else
+    if any(_gives_way(m) and m.must_act for m in memory.targets.values()):
+        for m in memory.targets.values():
+            if m.role == Role.STAND_ON and not m.released:
+                m.released = True
 
 
 def release_hold_s(delta: np.ndarray, delta0: float, memory: SeamanlikeMemory, t: float,
@@ -282,47 +281,29 @@ def release_hold_s(delta: np.ndarray, delta0: float, memory: SeamanlikeMemory, t
     command farther from 0 than the present one, one control interval for the present one or one on its
     way back to 0, or longer when the release would reverse the command's
     direction before one reversal per ``reversal_hold_s`` allows it (so that the prediction is what the
-    boat will be able to do, and the same plan predicts the same course one decision later).
+    boat will be able to do, and the same plan predicts the same course one decision later);
+    :func:`usv_fcsmpc.seamanlike_kernels.release_holds`.
     """
-    hold = config.reversal_hold_s
-    step = np.sign(delta - delta0)
-    reverses, _ = reversal_rules(delta, delta0, memory.delta_dir, memory.delta_reversal_t, t, hold)
-    dir_after = np.where(step != 0.0, step, float(memory.delta_dir))
-    release = np.sign(-delta)
-    release_reverses = (release != 0.0) & (dir_after != 0.0) & (release != dir_after)
-    allowed_at = np.where(reverses, t + hold, memory.delta_reversal_t + hold)
-    wait = np.where(release_reverses, np.maximum(allowed_at - t, 0.0), 0.0)
-    if memory.emergency:
-        wait = np.zeros_like(wait)
-    # a command farther from 0 than the present one is held for hold_s; the present one, or one on the
-    # way back to 0 (releasing), for this control interval
-    held = np.where(np.abs(delta) > abs(delta0) + 1e-12, config.hold_s, config.control_interval_s)
-    return np.minimum(np.maximum(held, wait), config.steady_after_s)
+    out = np.empty(delta.shape[0])
+    cfg = config
+    kern.release_holds(delta, delta0, memory.delta_dir, memory.delta_reversal_t, memory.emergency, t,
+                       cfg.reversal_hold_s, cfg.hold_s, cfg.control_interval_s, cfg.steady_after_s, out)
+    return out
 
 
-def goal_on_track(px: np.ndarray, py: np.ndarray, course: np.ndarray, speed: np.ndarray, tail_s: float,
-                  goal: tuple[float, float], radius: float) -> np.ndarray:
+def static_track_and_goal(px: np.ndarray, py: np.ndarray, course: np.ndarray, speed: np.ndarray,
+                          track_m: float, tail_s: float, goal: tuple[float, float],
+                          radius: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
-    Whether each candidate's two-stage track (stage-1 samples ``px``/``py`` shaped (c, m + 1), then
-    ``tail_s`` seconds at ``course``/``speed``) passes within ``radius`` of the goal.
+    The end (north, east) of each candidate's static track (stage-1 samples ``px``/``py`` shaped
+    (c, m + 1), then the end ``course`` to ``track_m`` metres in all) and whether its two-stage track
+    (stage 1, then ``tail_s`` seconds at ``course``/``speed``) passes within ``radius`` of the goal
+    (:func:`usv_fcsmpc.seamanlike_kernels.track_ends`).
     """
-    gx, gy = goal
     c = px.shape[0]
-    # stage 1 only matters when the goal is within its reach of the start
-    stage1_reach = float(np.max(np.hypot(px[:, -1] - px[:, 0], py[:, -1] - py[:, 0]))) + radius
-    if math.hypot(px[0, 0] - gx, py[0, 0] - gy) <= 2.0 * stage1_reach:
-        ax, ay = px[:, :-1] - gx, py[:, :-1] - gy
-        ex, ey = px[:, 1:] - px[:, :-1], py[:, 1:] - py[:, :-1]
-        ee = ex * ex + ey * ey
-        s = np.clip(-(ax * ex + ay * ey) / np.where(ee > 0.0, ee, 1.0), 0.0, 1.0)
-        near = np.min(np.hypot(ax + s * ex, ay + s * ey), axis=1)
-    else:
-        near = np.full(c, math.inf)
-    bx, by = px[:, -1] - gx, py[:, -1] - gy
-    rx, ry = speed * tail_s * np.cos(course), speed * tail_s * np.sin(course)
-    rr = rx * rx + ry * ry
-    s2 = np.clip(-(bx * rx + by * ry) / np.where(rr > 0.0, rr, 1.0), 0.0, 1.0)
-    return np.minimum(near, np.hypot(bx + s2 * rx, by + s2 * ry)) <= radius
+    ray_x, ray_y, on_track = np.empty(c), np.empty(c), np.empty(c, dtype=np.bool_)
+    track_ends(px, py, course, speed, track_m, tail_s, goal[0], goal[1], radius, ray_x, ray_y, on_track)
+    return ray_x, ray_y, on_track
 
 
 @dataclass(frozen=True)
@@ -343,96 +324,90 @@ class SeamanlikeInputs:
     goal_on_track: np.ndarray
 
 
+def cost_coefficients(config: FcsMpcConfig) -> np.ndarray:
+    """The ``C_*`` coefficient vector of :func:`usv_fcsmpc.seamanlike_kernels.candidate_costs`."""
+    cfg = config
+    coef = np.empty(kern.C_COUNT)
+    coef[kern.C_ROUTE_WEIGHT] = cfg.route_weight
+    coef[kern.C_PORT_FACTOR] = cfg.port_offset_factor
+    coef[kern.C_ROUTE_DEADBAND] = ROUTE_DEADBAND_RAD
+    coef[kern.C_SPEED_WEIGHT] = cfg.speed_weight
+    coef[kern.C_STATIC_CLEARANCE] = cfg.static_clearance_m
+    coef[kern.C_STATIC_WEIGHT] = cfg.static_weight
+    coef[kern.C_PASSING] = cfg.passing_distance_m
+    coef[kern.C_CPA_DISTANCE] = cfg.passing_distance_m + cfg.cpa_margin_m
+    coef[kern.C_STAND_ON_WEIGHT] = cfg.stand_on_weight
+    coef[kern.C_STAND_ON_COURSE] = cfg.stand_on_course_rad
+    coef[kern.C_STAND_ON_SPEED_FRAC] = cfg.stand_on_speed_frac
+    coef[kern.C_APPARENT_COURSE] = cfg.readily_apparent_course_rad
+    coef[kern.C_PORT_TOLERANCE] = PORT_TOLERANCE_RAD
+    coef[kern.C_COLREGS_WEIGHT] = cfg.colregs_weight
+    coef[kern.C_APPARENT_WEIGHT] = cfg.apparent_weight
+    coef[kern.C_APPARENT_COURSE_END] = cfg.readily_apparent_course_rad + APPARENT_MARGIN_RAD
+    coef[kern.C_APPARENT_SLOWING] = cfg.readily_apparent_speed_frac + APPARENT_MARGIN_FRAC
+    coef[kern.C_SIDE_DEADBAND] = SIDE_DEADBAND_M
+    coef[kern.C_TRANSITION_WEIGHT] = cfg.transition_weight
+    coef[kern.C_CHANGE_WEIGHT] = cfg.change_weight
+    coef[kern.C_DELTA_STEP] = cfg.delta_rate_radps * cfg.control_interval_s
+    coef[kern.C_N_CHANGE_WEIGHT] = cfg.n_change_weight
+    coef[kern.C_N_STEP] = cfg.n_rate_rps2 * cfg.control_interval_s
+    coef[kern.C_REVERSAL_HOLD] = cfg.reversal_hold_s
+    return coef
+
+
+def memory_rows(target_ids: Sequence[str], memory: SeamanlikeMemory) -> np.ndarray:
+    """Each target's encounter memory as a ``MEM_*`` row of :func:`.seamanlike_kernels.candidate_costs`."""
+    rows = np.zeros((len(target_ids), kern.MEM_COLUMNS))
+    for j, tid in enumerate(target_ids):
+        m = memory.targets.get(tid)
+        if m is None:
+            continue  # KIND_NONE
+        row = rows[j]
+        stood_on = m.role == Role.STAND_ON and not m.released
+        row[kern.MEM_KIND] = kern.KIND_STAND_ON if stood_on else kern.KIND_ACTIVE
+        row[kern.MEM_EXTREMIS] = float(m.extremis)
+        row[kern.MEM_PORT_REF] = math.nan if m.port_ref is None else m.port_ref
+        row[kern.MEM_SITUATION] = float(m.situation)
+        row[kern.MEM_APPARENT] = float(m.must_act and not m.apparent_done)
+        row[kern.MEM_SIDE] = float(m.side)
+        row[kern.MEM_COURSE0] = m.course0
+        row[kern.MEM_SPEED0] = m.speed0
+    return rows
+
+
 def score_seamanlike(inp: SeamanlikeInputs, t: float, goal: tuple[float, float], target_ids: Sequence[str],
                      geometry: TargetGeometry, memory: SeamanlikeMemory, config: FcsMpcConfig,
-                     cruise_n: float, m11: float, d11: float) -> tuple[Scores, np.ndarray]:
+                     cruise_n: float, m11: float, d11: float,
+                     coef: np.ndarray | None = None) -> tuple[Scores, np.ndarray]:
     """
-    The seamanlike cost of every candidate (module docstring) as :class:`Scores`, and the cost J.
+    The seamanlike cost of every candidate (module docstring) as :class:`Scores`, and the cost J
+    (:func:`usv_fcsmpc.seamanlike_kernels.candidate_costs`).
 
     ``geometry`` has one column per entry of ``target_ids``; ``stage1_clearance`` is the stage-1
     clearance to every obstacle and target (the collision and eq. 19 tests); ``cruise_n`` the thruster
-    speed of the cruise speed straight ahead [r/s].
+    speed of the cruise speed straight ahead [r/s]; ``coef`` :func:`cost_coefficients` of ``config``
+    (computed when not given).
     """
     cfg = config
     c = inp.end_x.shape[0]
-    # route: offset of the end course from the line to the goal, port offsets dearer
-    nav = np.arctan2(goal[1] - inp.end_y, goal[0] - inp.end_x)
-    theta = wrap_pi(inp.end_course - nav)
-    off = np.where(inp.goal_on_track, 0.0, np.maximum(np.abs(theta) - ROUTE_DEADBAND_RAD, 0.0))
-    route = (cfg.route_weight * (off / (0.5 * math.pi)) ** 2
-             * np.where(theta < 0.0, cfg.port_offset_factor, 1.0))
-    # speed loss (and excess) of the thruster speed ordered, against the one for the cruise speed
-    ratio = inp.n / cruise_n
-    speed = cfg.speed_weight * (np.maximum(0.0, 1.0 - ratio) + np.maximum(0.0, ratio - 1.0))
-    # static obstacles: saturating clearance cost of the path and of the look-ahead ray
-    ds = cfg.static_clearance_m
-    track = np.minimum(inp.static_clearance, inp.ray_clearance)
-    safety = cfg.static_weight * np.maximum(0.0, 1.0 - track / ds) ** 2
-    colregs = np.zeros(c)
     d_p = cfg.passing_distance_m
-    d_c = d_p + cfg.cpa_margin_m
     clear = geometry.clearance
+    d_c = d_p + cfg.cpa_margin_m
     cpa_costs = cfg.cpa_weight * np.maximum(0.0, 1.0 - clear / d_c) + cfg.close_weight * np.maximum(
-        0.0, 1.0 - clear / d_p) ** 2
-    remembered = np.array([tid in memory.targets for tid in target_ids], dtype=bool)
-    if cpa_costs.size:
-        safety = safety + cpa_costs[:, ~remembered].sum(axis=1)  # no encounter role: the CPA cost alone
-    for k in np.flatnonzero(remembered).tolist():
-        m = memory.targets[target_ids[k]]
-        d = clear[:, k]
-        cpa_cost = cpa_costs[:, k]
-        dchi = wrap_pi(inp.end_course - m.course0)
-        dv = inp.end_speed - m.speed0
-        if m.role == Role.STAND_ON and not m.released:
-            colregs = colregs + cfg.stand_on_weight * ((dchi / cfg.stand_on_course_rad) ** 2 + (
-                dv / (cfg.stand_on_speed_frac * max(m.speed0, 0.5))) ** 2)
-            continue
-        safety = safety + cpa_cost
-        if m.extremis:
-            continue
-        if m.port_ref is None:
-            port = np.zeros(c)
-        else:
-            port = np.clip((-wrap_pi(inp.end_course - m.port_ref) - PORT_TOLERANCE_RAD)
-                           / cfg.readily_apparent_course_rad, 0.0, 1.0)
-        if m.situation == Situation.HO:
-            # the target to starboard at the CPA (a ramp over +-d_p / 2), for passes closer than 2 d_c
-            starboard_pass = np.clip(0.5 + geometry.lateral[:, k] / d_p, 0.0, 1.0) * np.clip(2.0 - d / d_c,
-                                                                                           0.0, 1.0)
-            colregs = colregs + cfg.colregs_weight * (starboard_pass + port)
-        elif m.situation == Situation.RCS:
-            # crossing ahead of the target, the closer the worse; none beyond 2 (d_p + margin) ahead
-            ahead = np.clip(1.0 - geometry.ahead[:, k] / (2.0 * d_c), 0.0, 1.0)
-            colregs = colregs + cfg.colregs_weight * (ahead + port)
-        elif m.situation == Situation.LCS:  # stand-on acting under Rule 17(a)(ii): never to port, 17(c)
-            colregs = colregs + cfg.colregs_weight * port
-        if m.must_act and not m.apparent_done:
-            na_course = np.maximum(0.0, 1.0 - (dchi / (cfg.readily_apparent_course_rad + APPARENT_MARGIN_RAD))
-                                   ** 2)
-            slowed = np.maximum(0.0, -dv) / max(m.speed0, 0.5)
-            na_speed = np.maximum(0.0, 1.0 - (slowed / cfg.readily_apparent_speed_frac) ** 2)
-            # Rule 14 asks for an alteration of course; elsewhere a speed reduction will do (Rule 8(b))
-            na = na_course if m.situation == Situation.HO else np.minimum(na_course, na_speed)
-            colregs = colregs + cfg.apparent_weight * na
-        if m.side != 0:
-            lateral = geometry.lateral[:, k]
-            side = np.where(np.abs(lateral) > SIDE_DEADBAND_M, np.sign(lateral), 0.0)
-            colregs = colregs + cfg.transition_weight * ((side != 0.0) & (side != m.side) & (d < d_c))
-    # actuators: change and reversal costs
-    dd = inp.delta - inp.delta0
-    dn = inp.n - inp.n0
-    actuator = (cfg.change_weight * np.abs(dd) / (cfg.delta_rate_radps * cfg.control_interval_s)
-                + cfg.n_change_weight * np.abs(dn) / (cfg.n_rate_rps2 * cfg.control_interval_s))
-    cost = route + speed + safety + colregs + actuator
-    d_stop = m11 * inp.end_speed / (2.0 * d11)  # eq. (19), as in the paper mode
-    eliminated = (d_stop > inp.stage1_clearance) | (inp.stage1_clearance <= 0.0)
-    if not memory.emergency:  # at most one reversal of each command per reversal_hold_s
-        hold = cfg.reversal_hold_s
-        _, delta_ok = reversal_rules(inp.delta, inp.delta0, memory.delta_dir, memory.delta_reversal_t, t,
-                                     hold)
-        _, n_ok = reversal_rules(inp.n, inp.n0, memory.n_dir, memory.n_reversal_t, t, hold)
-        eliminated = eliminated | ~delta_ok | ~n_ok
-    quality = np.where(eliminated, 0.0, 1.0 / (1.0 + cost))
+        0.0, 1.0 - clear / (d_p + cfg.passing_buffer_m))
+    rows = memory_rows(target_ids, memory)
+    free = rows[:, kern.MEM_KIND] == kern.KIND_NONE
+    # summed here, as numpy sums (pairwise): the kernel adds the rest target by target
+    free_cost = cpa_costs[:, free].sum(axis=1) if free.any() else np.zeros(c)
+    out = np.empty((8, c))
+    eliminated = np.empty(c, dtype=np.bool_)
+    kern.candidate_costs(inp.end_x, inp.end_y, inp.end_course, inp.end_speed, inp.delta, inp.n,
+                      inp.static_clearance, inp.ray_clearance, inp.stage1_clearance, inp.goal_on_track,
+                      cpa_costs, free_cost, clear, geometry.lateral, geometry.ahead, rows,
+                      cost_coefficients(cfg) if coef is None else coef, goal[0], goal[1], inp.delta0, inp.n0,
+                      cruise_n, m11, d11, t, memory.delta_dir, memory.delta_reversal_t, memory.n_dir,
+                      memory.n_reversal_t, memory.emergency, out, eliminated)
+    route, safety, colregs, actuator, speed, d_stop, quality, cost = out
     return Scores(route, safety, colregs, actuator, speed, d_stop, eliminated, quality), cost
 
 
