@@ -35,6 +35,7 @@
   <!-- foxglove_node: the Foxglove SDK (PyPI foxglove-sdk; no rosdep key yet) -->
   <exec_depend>python3-foxglove-sdk-pip</exec_depend>
   <exec_depend>python3-pydantic</exec_depend>
+  <exec_depend>python3-dask-pip</exec_depend>
   <exec_depend>python3-distributed-pip</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 

@@ -52,6 +52,16 @@ SCENARIOS_DIR = "scenarios"
 TASKS_PER_WORKER = 4
 #: How long a batch waits for the first worker of a cluster [s].
 WORKER_WAIT_S = 120.0
+#: Dask settings of the workers of our own LocalCluster (a cluster given by --scheduler keeps its own).
+LOCAL_WORKER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+    # Dask's default also sets MALLOC_TRIM_THRESHOLD_=65536, which fixes glibc's trim threshold (and its
+    # dynamic mmap threshold) low: the loop's many small numpy arrays then cost some 5 % more
+    "distributed.nanny.pre-spawn-environ": {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1,
+                                            "OPENBLAS_NUM_THREADS": 1},
+}
 #: The warm-up scenario of :class:`WarmUpPlugin`: own ship, one target, a circle and a polygon, 3 s.
 WARM_UP_SCENARIO: dict[str, Any] = {
     "schema": "usv-scenario/1", "name": "warm-up", "duration_s": 3.0,
@@ -296,8 +306,13 @@ def dask_client(workers: int, scheduler: str | None) -> Any:
         finally:
             client.close()
         return
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    import dask
+
+    # a worker's statistical profiler samples the running task's stack every 10 ms and its memory
+    # monitor polls every 100 ms: CPU (and the GIL) taken from the cases, for nothing a batch reads
+    with dask.config.set(LOCAL_WORKER_CONFIG):
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                               dashboard_address=None, silence_logs=logging.ERROR)
     client = Client(cluster)
     try:
         yield client

@@ -7,7 +7,8 @@ description: >-
   10 m/s on course 000, the unaltered tracks meet at t = 150 s, the goal 500 m beyond the CPA, no
   obstacles, no disturbance.
 kind: encounters
-own_ship: {id: OV, position: {east: 0.0, north: 0.0}, course_deg: 0.0, speed_mps: 10.0}
+own_ship: {id: OV, position: {east: 0.0, north: 0.0}, course_deg: 0.0, speed_mps: 10.0,
+           cas: {cruise_speed_mps: 10.0}}  # the speed the mission asks for: the start speed
 cpa_time_s: 150.0
 goal_beyond_cpa_m: 500.0
 target_radius_m: 3.51

@@ -8,7 +8,8 @@ kind: traffic
 cases: 200
 seed: 2026
 targets: [2, 6]
-own_ship: {id: OV, position: {east: 0.0, north: 0.0}, course_deg: 0.0, speed_mps: 10.0}
+own_ship: {id: OV, position: {east: 0.0, north: 0.0}, course_deg: 0.0, speed_mps: 10.0,
+           cas: {cruise_speed_mps: 10.0}}  # the speed the mission asks for: the start speed
 cpa_time_s: [90.0, 240.0]
 target_speed_mps: [2.0, 14.0]
 cpa_offset_m: [-120.0, 120.0]
