@@ -1,6 +1,7 @@
 """
 The launcher's life cycle: Ctrl-C ends every node cleanly and still writes the outputs; a node that dies
-makes the launch fail loudly, naming the node; log lines carry the node's name.
+makes the launch fail loudly, naming the node; log lines carry the node's name; a node whose teardown hangs
+ends itself.
 """
 from __future__ import annotations
 
@@ -14,6 +15,8 @@ from pathlib import Path
 
 import pytest
 from graph_support import graph_for, next_domain_id, require_private_network, wait_sim_time
+
+from usv_ros.node import TEARDOWN_TIMEOUT_S
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
@@ -66,3 +69,38 @@ def test_a_dying_node_fails_the_launch_and_is_named(tmp_path: Path) -> None:
     assert all(code is not None for code in codes.values()), codes
     text = (tmp_path / "log.txt").read_text()
     assert "[usv/fcsmpc] " in text and "[sim] " in text
+
+
+_HANGING_TEARDOWN = """
+import sys, time
+import rclpy.task
+from rclpy.node import Node
+from usv_ros.node import run_node
+
+class Done(Node):
+    def __init__(self):
+        super().__init__("hangs_in_teardown")
+        self.finished = rclpy.task.Future()
+        self.finished.set_result(None)
+
+    def summary(self):
+        return "work done"
+
+    def destroy_node(self):  # stands in for a DDS teardown that never returns
+        time.sleep(120.0)
+
+sys.exit(run_node(Done))
+"""
+
+
+def test_a_teardown_that_hangs_ends_the_node_after_the_timeout_with_its_stacks() -> None:
+    require_private_network()
+    env = dict(os.environ, ROS_DOMAIN_ID=str(next_domain_id()))
+    t0 = time.monotonic()
+    result = subprocess.run([sys.executable, "-c", _HANGING_TEARDOWN], env=env, capture_output=True,
+                            text=True, timeout=60.0)
+    elapsed = time.monotonic() - t0
+    assert result.returncode == 1, result.stdout + result.stderr
+    assert "work done" in result.stdout  # the summary came first
+    assert "Timeout" in result.stderr and "destroy_node" in result.stderr, result.stderr
+    assert TEARDOWN_TIMEOUT_S <= elapsed < TEARDOWN_TIMEOUT_S + 20.0

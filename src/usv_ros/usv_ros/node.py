@@ -13,6 +13,7 @@ Parameters are :mod:`usv_ros.params`', QoS :mod:`usv_ros.qos`', the control-inst
 """
 from __future__ import annotations
 
+import faulthandler
 import math
 import os
 import signal
@@ -34,6 +35,12 @@ from .qos import profile
 
 #: Throttle of the "dropped a bad message" warnings [s of wall time].
 BAD_INPUT_LOG_THROTTLE_S = 5.0
+#: Longest wall time the way out of a node (``destroy_node``, ``try_shutdown``, the interpreter's exit)
+#: may take before the process dumps its Python stacks to stderr and ends with status 1 [s]. DDS teardown
+#: can hang in C++ (seen once in fifteen ``make demo`` runs: the task node, its summary printed, stuck
+#: with its signal handlers unable to run); the node's work and outputs are complete by then, so it must
+#: not wait for launch's SIGKILL.
+TEARDOWN_TIMEOUT_S = 5.0
 
 
 def steady_timer(node: Node, period_s: float, callback: Callable[[], None], autostart: bool = True) -> Timer:
@@ -118,6 +125,10 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
       it has one: on plain stdout, because rosout is gone by then and the launcher prefixes the line
       with the node's name. While the node winds down, SIGINT and SIGTERM are noted, not raised (a
       second Ctrl-C, or launch's SIGTERM, must not cut a bag's close short); SIGKILL still ends it.
+    * The way out after that (rclpy's teardown, then the interpreter's exit) is bounded by
+      :data:`TEARDOWN_TIMEOUT_S` (faulthandler's watchdog, a C thread that needs no GIL): a hang there ends
+      the process with status 1 and the Python stacks on stderr. The watchdog stays armed when this
+      returns, so ``run_node`` must be the end of the process (``raise SystemExit(run_node(...))``).
     """
     before = _python_handlers()
     rclpy.init(args=args)
@@ -149,6 +160,9 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
                 node.close()
             if hasattr(node, "summary"):
                 print(f"[INFO] {node.summary()}", flush=True)
+        # armed for the rest of the process's life (faulthandler's exit cancels it): teardown and exit
+        faulthandler.dump_traceback_later(TEARDOWN_TIMEOUT_S, exit=True)
+        if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
         _restore_handlers(before)
