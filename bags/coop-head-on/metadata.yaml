@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 105000000000
-    message_count: 982
+    message_count: 986
     path: coop-head-on.mcap
     starting_time:
       nanoseconds_since_epoch: 0
-  message_count: 982
+  message_count: 986
   relative_file_paths:
   - coop-head-on.mcap
   ros_distro: rosbags
@@ -37,7 +37,7 @@ rosbag2_bagfile_information:
         liveliness_lease_duration:
           nsec: 0
           sec: 0
-        reliability: best_effort
+        reliability: reliable
       serialization_format: cdr
       type: rosgraph_msgs/msg/Clock
       type_description_hash: 
@@ -111,7 +111,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/ObstacleArray
       type_description_hash: 
         RIHS01_0db1f1340b73755c8c5eacb652dafae49caaad79564541e64147ccc7c73319ed
-  - message_count: 13
+  - message_count: 15
     topic_metadata:
       name: /usv/goal
       offered_qos_profiles:
@@ -249,7 +249,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/ObstacleArray
       type_description_hash: 
         RIHS01_0db1f1340b73755c8c5eacb652dafae49caaad79564541e64147ccc7c73319ed
-  - message_count: 13
+  - message_count: 15
     topic_metadata:
       name: /tv/goal
       offered_qos_profiles:

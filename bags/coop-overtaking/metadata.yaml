@@ -3,15 +3,15 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 121000000000
+    nanoseconds: 129000000000
   files:
   - duration:
-      nanoseconds: 121000000000
-    message_count: 1124
+      nanoseconds: 129000000000
+    message_count: 1199
     path: coop-overtaking.mcap
     starting_time:
       nanoseconds_since_epoch: 0
-  message_count: 1124
+  message_count: 1199
   relative_file_paths:
   - coop-overtaking.mcap
   ros_distro: rosbags
@@ -19,7 +19,7 @@ rosbag2_bagfile_information:
     nanoseconds_since_epoch: 0
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 122
+  - message_count: 130
     topic_metadata:
       name: /clock
       offered_qos_profiles:
@@ -37,12 +37,12 @@ rosbag2_bagfile_information:
         liveliness_lease_duration:
           nsec: 0
           sec: 0
-        reliability: best_effort
+        reliability: reliable
       serialization_format: cdr
       type: rosgraph_msgs/msg/Clock
       type_description_hash: 
         RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564
-  - message_count: 122
+  - message_count: 130
     topic_metadata:
       name: /usv/state
       offered_qos_profiles:
@@ -65,7 +65,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/OwnShipState
       type_description_hash: 
         RIHS01_5d6d1cd6488670140f39943369b84665e7aafde7e492d77843639b17780a5060
-  - message_count: 122
+  - message_count: 130
     topic_metadata:
       name: /usv/targets
       offered_qos_profiles:
@@ -111,7 +111,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/ObstacleArray
       type_description_hash: 
         RIHS01_0db1f1340b73755c8c5eacb652dafae49caaad79564541e64147ccc7c73319ed
-  - message_count: 12
+  - message_count: 14
     topic_metadata:
       name: /usv/goal
       offered_qos_profiles:
@@ -134,7 +134,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/PointStamped
       type_description_hash: 
         RIHS01_4c0296af86e01e562e9e0405d138a01537247580076c58ea38d7923ac1045897
-  - message_count: 122
+  - message_count: 130
     topic_metadata:
       name: /usv/encounters
       offered_qos_profiles:
@@ -157,7 +157,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/EncounterArray
       type_description_hash: 
         RIHS01_307e5b75ca15eee7cabb6e4be9c0bf314d718830a36519654dd5629714eda143
-  - message_count: 122
+  - message_count: 130
     topic_metadata:
       name: /usv/pod_cmd
       offered_qos_profiles:
@@ -180,7 +180,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/PodCommand
       type_description_hash: 
         RIHS01_a469cb4cf564be81fb265e2e91cce0b6c743f9999e1b0d4a2409d17c1ca4a02d
-  - message_count: 122
+  - message_count: 130
     topic_metadata:
       name: /tv/state
       offered_qos_profiles:
@@ -203,7 +203,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/OwnShipState
       type_description_hash: 
         RIHS01_5d6d1cd6488670140f39943369b84665e7aafde7e492d77843639b17780a5060
-  - message_count: 122
+  - message_count: 130
     topic_metadata:
       name: /tv/targets
       offered_qos_profiles:
@@ -249,7 +249,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/ObstacleArray
       type_description_hash: 
         RIHS01_0db1f1340b73755c8c5eacb652dafae49caaad79564541e64147ccc7c73319ed
-  - message_count: 12
+  - message_count: 13
     topic_metadata:
       name: /tv/goal
       offered_qos_profiles:
@@ -272,7 +272,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/PointStamped
       type_description_hash: 
         RIHS01_4c0296af86e01e562e9e0405d138a01537247580076c58ea38d7923ac1045897
-  - message_count: 122
+  - message_count: 130
     topic_metadata:
       name: /tv/encounters
       offered_qos_profiles:
@@ -295,7 +295,7 @@ rosbag2_bagfile_information:
       type: usv_msgs/msg/EncounterArray
       type_description_hash: 
         RIHS01_307e5b75ca15eee7cabb6e4be9c0bf314d718830a36519654dd5629714eda143
-  - message_count: 122
+  - message_count: 130
     topic_metadata:
       name: /tv/pod_cmd
       offered_qos_profiles:

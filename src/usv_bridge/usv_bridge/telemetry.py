@@ -19,11 +19,10 @@ v = -vx sin psi + vy cos psi (eq. 2 inverted; over ground). The pod angle and th
 servo outputs (``SERVO_OUTPUT_RAW``) through :class:`OutputReadback` or from ``RPM``.
 
 AIS (MAVLink ``AIS_VESSEL``, ArduPilot ``AP_AIS``): ArduPilot sends an unknown COG or SOG as 0 and says so
-only
-in ``flags`` (``AIS_FLAGS_VALID_COG``/``_VALID_VELOCITY``), dimensions only with
-``AIS_FLAGS_VALID_DIMENSIONS``,
-511 m / 63 m with the "larger than" flags; ``tslc`` is the age of the vessel's data, so a report is stamped
-``reception - tslc``. :func:`report_from_ais_vessel` honours all of that and names the reason of a rejection.
+only in ``flags`` (``AIS_FLAGS_VALID_COG``/``_VALID_VELOCITY``), dimensions only with
+``AIS_FLAGS_VALID_DIMENSIONS``, 511 m / 63 m with the "larger than" flags; ``tslc`` is the age of the
+vessel's data, so a report is stamped ``reception - tslc``. :func:`report_from_ais_vessel` honours all of
+that and names the reason of a rejection.
 """
 from __future__ import annotations
 
