@@ -142,7 +142,6 @@ from .safety import path_clearances
 from .seamanlike import (
     SeamanlikeInputs,
     SeamanlikeMemory,
-    cost_coefficients,
     release_hold_s,
     relevance_cap_m,
     remember_choice,
@@ -292,8 +291,6 @@ class FcsMpc:
         self._packed_key: tuple[Obstacle, ...] | None = None
         self._packed: PackedObstacles = pack_obstacles(())
         self.memory = SeamanlikeMemory()
-        self._coef_config: FcsMpcConfig | None = None  # the config self._coef was made from
-        self._coef = np.empty(0)
         self._paper_tracker: EncounterTracker | None = None
         top = steady_surge_speed(self.config.n_max_rps, self.model_params)
         self.cruise_speed_mps = self.config.cruise_speed_mps or top
@@ -561,11 +558,8 @@ class FcsMpc:
         stage1 = np.minimum(static, geo.near.min(axis=1)) if targets else static
         inp = SeamanlikeInputs(px[:, -1], py[:, -1], course, speed, delta, n, delta0, n0, static, ray_clear,
                                stage1, on_track)
-        if self._coef_config is not cfg:
-            self._coef, self._coef_config = cost_coefficients(cfg), cfg
         scores, cost = score_seamanlike(inp, t, goal, [tv.id for tv in targets], geo, self.memory, cfg,
-                                        self.cruise_n_rps, self.model_params.m11, self.model_params.d11,
-                                        self._coef)
+                                        self.cruise_n_rps, self.model_params.m11, self.model_params.d11)
         finite_cost = cost if np.isfinite(cost).all() else np.nan_to_num(cost, nan=_BIG, posinf=_BIG)
         return _finite_scores(scores, ok), geo.lateral, stage1, finite_cost
 

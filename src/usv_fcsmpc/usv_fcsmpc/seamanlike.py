@@ -377,16 +377,14 @@ def memory_rows(target_ids: Sequence[str], memory: SeamanlikeMemory) -> np.ndarr
 
 def score_seamanlike(inp: SeamanlikeInputs, t: float, goal: tuple[float, float], target_ids: Sequence[str],
                      geometry: TargetGeometry, memory: SeamanlikeMemory, config: FcsMpcConfig,
-                     cruise_n: float, m11: float, d11: float,
-                     coef: np.ndarray | None = None) -> tuple[Scores, np.ndarray]:
+                     cruise_n: float, m11: float, d11: float) -> tuple[Scores, np.ndarray]:
     """
     The seamanlike cost of every candidate (module docstring) as :class:`Scores`, and the cost J
     (:func:`usv_fcsmpc.seamanlike_kernels.candidate_costs`).
 
     ``geometry`` has one column per entry of ``target_ids``; ``stage1_clearance`` is the stage-1
     clearance to every obstacle and target (the collision and eq. 19 tests); ``cruise_n`` the thruster
-    speed of the cruise speed straight ahead [r/s]; ``coef`` :func:`cost_coefficients` of ``config``
-    (computed when not given).
+    speed of the cruise speed straight ahead [r/s].
     """
     cfg = config
     c = inp.end_x.shape[0]
@@ -402,11 +400,11 @@ def score_seamanlike(inp: SeamanlikeInputs, t: float, goal: tuple[float, float],
     out = np.empty((8, c))
     eliminated = np.empty(c, dtype=np.bool_)
     kern.candidate_costs(inp.end_x, inp.end_y, inp.end_course, inp.end_speed, inp.delta, inp.n,
-                      inp.static_clearance, inp.ray_clearance, inp.stage1_clearance, inp.goal_on_track,
-                      cpa_costs, free_cost, clear, geometry.lateral, geometry.ahead, rows,
-                      cost_coefficients(cfg) if coef is None else coef, goal[0], goal[1], inp.delta0, inp.n0,
-                      cruise_n, m11, d11, t, memory.delta_dir, memory.delta_reversal_t, memory.n_dir,
-                      memory.n_reversal_t, memory.emergency, out, eliminated)
+                         inp.static_clearance, inp.ray_clearance, inp.stage1_clearance, inp.goal_on_track,
+                         cpa_costs, free_cost, clear, geometry.lateral, geometry.ahead, rows,
+                         cost_coefficients(cfg), goal[0], goal[1], inp.delta0, inp.n0, cruise_n, m11, d11,
+                         t, memory.delta_dir, memory.delta_reversal_t, memory.n_dir, memory.n_reversal_t,
+                         memory.emergency, out, eliminated)
     route, safety, colregs, actuator, speed, d_stop, quality, cost = out
     return Scores(route, safety, colregs, actuator, speed, d_stop, eliminated, quality), cost
 
